@@ -1,0 +1,34 @@
+"""Errors a user can fix: bad configs, genomes and arguments.
+
+Every such error is reported by the CLI as one line and exit code 2, never a traceback:
+
+    swarm-mj: error: experiments/x.toml: key 'motion.k_att': found -1 (str), expected a number >= 0
+"""
+
+from __future__ import annotations
+
+
+class UserError(Exception):
+    """An input the user can fix. ``str(err)`` is the one line the CLI prints.
+
+    Args:
+        source: the file (or argument name, e.g. ``--param``) the problem is in.
+        where: the key path (``motion.k_att``) or ``line 12`` inside ``source``; may be "".
+        found: what was found, already formatted for the message.
+        expected: what was expected instead.
+    """
+
+    def __init__(self, source: str, where: str, found: str, expected: str):
+        self.source = source
+        self.where = where
+        self.found = found
+        self.expected = expected
+        loc = f"{source}: {where}" if where else source
+        super().__init__(f"{loc}: found {found}, expected {expected}")
+
+
+class RunError(Exception):
+    """A run that went wrong at run time (physics blow-up, killed worker).
+
+    The CLI prints it as one line with exit code 1; results written so far are kept.
+    """

@@ -1,0 +1,98 @@
+"""The observer interface: sinks that watch a run (rerun, videos, pictures, metrics).
+
+The run loop calls ``start`` once, ``record`` once per control tick, and ``close`` once;
+it never knows which sinks are attached. A sink must not modify what it is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+#: Robot growth states, in the paper's colour code (Fig. 2).
+ACCEPTING = 0  #: not in the structure (grey)
+RECRUITING = 1  #: in the structure, with an open output port (blue)
+INTEGRATED = 2  #: in the structure, no open output port (green)
+STATE_NAMES = ("accepting", "recruiting", "integrated")
+
+#: Port states, as stored in ``Frame.port_states``.
+OPEN, BUSY, CLOSED = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """What does not change during a run; given to ``Observer.start``.
+
+    Attributes:
+        n_robots: N.
+        robot_radius: m.
+        arena_size: (width, height) of the arena interior, m; centred on the origin.
+        obstacles: list of dicts ``{"kind": "box"|"cylinder", "pos": (x, y), "size": ...}``
+            (box size = half extents (hx, hy); cylinder size = radius), m.
+        port_names: port types in order, e.g. ``("X", "Y")``.
+        control_period: s between two ticks.
+        seed_robot: index of the seed robot.
+        ir_angles: (8,) sensor directions in the robot frame, rad.
+        ir_range: m.
+        world: the :class:`swarm_mj.world.World` (for MuJoCo rendering), or None.
+    """
+
+    n_robots: int
+    robot_radius: float
+    arena_size: tuple[float, float]
+    obstacles: list[dict] = field(default_factory=list)
+    port_names: tuple[str, ...] = ("X",)
+    control_period: float = 0.1
+    seed_robot: int = 0
+    ir_angles: np.ndarray | None = None
+    ir_range: float = 0.05
+    world: Any = None
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One control tick of a run.
+
+    Attributes:
+        step: tick index, 0-based.
+        sim_time: s.
+        poses: (N, 3) float64, x, y (m) and yaw (rad).
+        connections: (E, 2) int, pairs i < j of the pruned Delaunay graph.
+        links: (L, 3) int, rows ``(parent, child, port_index)``.
+        robot_state: (N,) int8, ACCEPTING / RECRUITING / INTEGRATED.
+        port_states: (N, P, 2) int8, ``[..., 0]`` input and ``[..., 1]`` output port
+            state (OPEN / BUSY / CLOSED) per port type.
+        gradients: (N, P) int, -1 = undefined.
+        forces: (N, 2) float, the summed spring force per robot in the world frame (N).
+        ir: (N, 8) float, IR ranges, m (the sensor range when nothing is seen).
+        events: list of human-readable event lines of this tick (link made, port opened...).
+        metrics: scalar time series: ``links``, ``structure_size``, ``kinetic_energy``,
+            ``messages_sent``, ``messages_dropped`` (cumulative counts).
+    """
+
+    step: int
+    sim_time: float
+    poses: np.ndarray
+    connections: np.ndarray
+    links: np.ndarray
+    robot_state: np.ndarray
+    port_states: np.ndarray
+    gradients: np.ndarray
+    forces: np.ndarray
+    ir: np.ndarray
+    events: list[str]
+    metrics: dict[str, float]
+
+
+class Observer(Protocol):
+    """A sink. Implementations: rerun recording, 2D video, 3D video, final picture."""
+
+    def start(self, scene: SceneInfo) -> None: ...
+
+    def record(self, frame: Frame) -> None: ...
+
+    def close(self, summary: dict) -> None:
+        """``summary`` is the run's metrics.json content."""
+        ...
