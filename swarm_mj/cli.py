@@ -15,7 +15,13 @@ import sys
 
 from swarm_mj.errors import RunError, UserError
 
-COMMANDS = ("grow", "model", "run", "bench")
+#: Sub-commands and their one-line help (shown by ``swarm-mj --help``).
+COMMANDS = {
+    "grow": "grow a genome's structure on a static neighbour graph (no physics)",
+    "model": "write the generated MuJoCo model (MJCF) of an arena with N robots",
+    "run": "run one experiment trial end to end",
+    "bench": "print performance figures",
+}
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -25,10 +31,17 @@ class _OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _OneLineParser(prog="swarm-mj", description=__doc__.splitlines()[0])
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The full parser, or one in which only sub-command ``only`` has its module imported
+    (``only=""``: none)."""
+    parser = _OneLineParser(
+        prog="swarm-mj", description="swarm_mj: morphogenetic engineering in a MuJoCo robot flock"
+    )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
     for name in COMMANDS:
+        if only is not None and name != only:
+            sub.add_parser(name, help=COMMANDS[name])  # listed, not imported: fast start-up
+            continue
         try:
             module = importlib.import_module(f"swarm_mj.commands.{name}")
         except ModuleNotFoundError as err:
@@ -40,7 +53,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    first = next((a for a in argv if not a.startswith("-")), None)
+    parser = build_parser(only=first if first in COMMANDS else "")
     args = parser.parse_args(argv)
     try:
         rc = args.func(args)

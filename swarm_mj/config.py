@@ -1,0 +1,295 @@
+"""Experiment files: load a TOML, validate every key, apply ``--set`` overrides.
+
+An experiment file has the sections below; every key is optional except where marked,
+and an unknown section or key, a value of the wrong type or out of range is a
+:class:`~swarm_mj.errors.UserError` naming the file and the dotted key. Lengths are in
+metres, times in seconds, angles in radians.
+
+    [experiment]  name, description
+    [genome]      preset | path, params = {xN = 7, yN = 3}
+    [world]       n_robots (required), fidelity, arena_size, walls, placement_size,
+                  obstacles, ir_range, control_period
+    [medium]      cutoff (D), loss, latency, duplicate
+    [motion]      springs (gamma | delta), search (alpha | beta), k_att, L_att, k_rep,
+                  L_rep, gain, speed_max, deadband, turn_gain, search_speed, ...
+    [stop]        max_time, speed_threshold, hold_time
+
+See ``docs/experiments.md`` for every key with its meaning and default.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from swarm_mj.errors import UserError
+
+
+@dataclass(frozen=True)
+class Key:
+    """One config key: its type, default (``REQUIRED`` if none) and allowed values."""
+
+    kind: str  # "float", "int", "bool", "str", "pair", "params", "obstacles"
+    default: Any
+    low: float | None = None  # inclusive lower bound for numbers
+    high: float | None = None  # inclusive upper bound for numbers
+    choices: tuple[str, ...] | None = None
+    doc: str = ""
+
+
+REQUIRED = object()
+POS = 0.0
+
+SCHEMA: dict[str, dict[str, Key]] = {
+    "experiment": {
+        "name": Key("str", "", doc="experiment name (defaults to the file name)"),
+        "description": Key("str", "", doc="free text"),
+    },
+    "genome": {
+        "preset": Key("str", "", doc="a genome in experiments/genomes/ (chain, creature)"),
+        "path": Key("str", "", doc="a genome TOML file, relative to the experiment file"),
+        "params": Key("params", {}, doc="genome parameter overrides, e.g. {xN = 7, yN = 3}"),
+    },
+    "world": {
+        "n_robots": Key("int", REQUIRED, low=1, high=100_000, doc="flock size N"),
+        "fidelity": Key("str", "planar", choices=("planar", "wheeled"), doc="robot model"),
+        "arena_size": Key("pair", (1.7, 1.8), low=0.2, doc="arena interior (width, height), m"),
+        "walls": Key("bool", True, doc="surround the arena with walls"),
+        "placement_size": Key(
+            "pair", (), low=0.05, doc="initial placement region (w, h), m; [] = whole arena"
+        ),
+        "obstacles": Key("obstacles", (), doc="list of {kind, pos, size|radius} tables"),
+        "ir_range": Key("float", 0.05, low=0.005, high=1.0, doc="IR sensor range, m"),
+        "control_period": Key("float", 0.1, low=0.01, high=1.0, doc="controller tick, s"),
+    },
+    "medium": {
+        "cutoff": Key("float", 0.432, low=0.01, doc="D: connections longer than this are cut, m"),
+        "loss": Key("float", 0.0, low=0.0, high=0.99, doc="probability a message is dropped"),
+        "latency": Key("int", 0, low=0, high=100, doc="extra delivery delay, control ticks"),
+        "duplicate": Key("float", 0.0, low=0.0, high=0.99, doc="probability of a duplicate"),
+    },
+    "motion": {
+        "springs": Key(
+            "str", "delta", choices=("gamma", "delta"),
+            doc="free robots: gamma = no spring, delta = repulsion spring",
+        ),
+        "search": Key("str", "beta", choices=("alpha", "beta"), doc="search of free robots"),
+        "k_att": Key("float", 0.6, low=0.0, doc="attraction stiffness between linked robots"),
+        "L_att": Key("float", 0.11, low=0.0, doc="attraction free length, m"),
+        "k_rep": Key("float", 0.42, low=0.0, doc="repulsion stiffness"),
+        "L_rep": Key("float", 0.324, low=0.0, doc="repulsion free length, m"),
+        "gain": Key("float", 2.0, low=0.0, doc="G: commanded speed = G * k * extension, 1/s"),
+        "speed_max": Key("float", 0.15, low=0.0, doc="commanded speed cap, m/s"),
+        "deadband": Key("float", 0.004, low=0.0, doc="commanded speeds below this stop, m/s"),
+        "turn_gain": Key("float", 3.0, low=0.0, doc="yaw rate per heading error, 1/s"),
+        "search_speed": Key("float", 0.1, low=0.0, doc="speed of homing and following, m/s"),
+        "follow_distance": Key("float", 0.02, low=0.0, doc="alpha: kept to the obstacle, m"),
+        "wait_time": Key("float", 3.0, low=0.0, doc="alpha: stand still after a request, s"),
+    },
+    "stop": {
+        "max_time": Key("float", 600.0, low=0.0, doc="time limit, simulated s"),
+        "speed_threshold": Key("float", 0.005, low=0.0, doc="a robot slower than this is still"),
+        "hold_time": Key("float", 2.0, low=0.0, doc="every robot still for this long: stop, s"),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Section:
+    """A validated config section: attribute access to its keys."""
+
+    values: dict[str, Any]
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.values[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """A validated experiment: one :class:`Section` per schema section.
+
+    ``source`` is the file it came from; ``raw`` the validated nested dict (what
+    ``--set`` overrides act on, and what is written next to the results).
+    """
+
+    source: str
+    raw: dict[str, dict[str, Any]]
+
+    def __getattr__(self, name: str) -> Section:
+        if name in SCHEMA:
+            return Section(self.raw[name])
+        raise AttributeError(name)
+
+    @property
+    def name(self) -> str:
+        return self.raw["experiment"]["name"] or Path(self.source).stem
+
+    def genome_ref(self) -> str:
+        """The preset name or the genome file's path (resolved against the experiment file)."""
+        g = self.raw["genome"]
+        if g["path"]:
+            return str((Path(self.source).parent / g["path"]).resolve())
+        return g["preset"]
+
+
+def _type_name(value: Any) -> str:
+    return f"{value!r} ({type(value).__name__})"
+
+
+def _check_number(source: str, key: str, value: Any, spec: Key, integer: bool) -> Any:
+    ok = isinstance(value, int) if integer else isinstance(value, (int, float))
+    if isinstance(value, bool) or not ok or (not integer and not math.isfinite(value)):
+        raise UserError(source, key, _type_name(value), "an integer" if integer else "a number")
+    lo, hi = spec.low, spec.high
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        rng = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
+        raise UserError(source, key, repr(value), f"a number {rng}")
+    return int(value) if integer else float(value)
+
+
+def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
+    kind = spec.kind
+    if kind == "float":
+        return _check_number(source, key, value, spec, integer=False)
+    if kind == "int":
+        return _check_number(source, key, value, spec, integer=True)
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise UserError(source, key, _type_name(value), "true or false")
+        return value
+    if kind == "str":
+        if not isinstance(value, str):
+            raise UserError(source, key, _type_name(value), "a string")
+        if spec.choices and value not in spec.choices:
+            raise UserError(source, key, repr(value), "one of " + ", ".join(spec.choices))
+        return value
+    if kind == "pair":
+        if not isinstance(value, (list, tuple)) or len(value) not in (0, 2):
+            raise UserError(source, key, _type_name(value), "a pair [width, height] in m")
+        return tuple(_check_number(source, f"{key}[{i}]", v, spec, False) for i, v in
+                     enumerate(value))
+    if kind == "params":
+        if not isinstance(value, dict):
+            raise UserError(source, key, _type_name(value), "a table of integer parameters")
+        out = {}
+        for name, v in value.items():
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise UserError(source, f"{key}.{name}", _type_name(v), "an integer")
+            out[name] = v
+        return out
+    if kind == "obstacles":
+        return tuple(_check_obstacle(source, f"{key}[{i}]", o) for i, o in enumerate(value or ()))
+    raise AssertionError(kind)
+
+
+def _check_obstacle(source: str, key: str, obstacle: Any) -> dict:
+    """An obstacle table: {kind="box", pos=[x,y], size=[hx,hy]} or {kind="cylinder", radius}."""
+    if not isinstance(obstacle, dict):
+        raise UserError(source, key, _type_name(obstacle), "a table {kind, pos, size|radius}")
+    kind = obstacle.get("kind")
+    allowed = {"box": {"kind", "pos", "size"}, "cylinder": {"kind", "pos", "radius"}}
+    if kind not in allowed:
+        raise UserError(source, f"{key}.kind", repr(kind), "'box' or 'cylinder'")
+    extra = set(obstacle) - allowed[kind]
+    if extra:
+        raise UserError(source, f"{key}.{sorted(extra)[0]}", "an unknown key",
+                        "one of " + ", ".join(sorted(allowed[kind])))
+    pair = Key("pair", (), low=-1e6)
+    out = {"kind": kind, "pos": _check_value(source, f"{key}.pos", obstacle.get("pos"), pair)}
+    if len(out["pos"]) != 2:
+        raise UserError(source, f"{key}.pos", "[]", "a pair [x, y] in m")
+    if kind == "box":
+        size = _check_value(source, f"{key}.size", obstacle.get("size"), Key("pair", (), 0.001))
+        if len(size) != 2:
+            raise UserError(source, f"{key}.size", "[]", "half extents [hx, hy] in m")
+        out["size"] = size
+    else:
+        out["radius"] = _check_number(source, f"{key}.radius", obstacle.get("radius"),
+                                      Key("float", 0, low=0.001), False)
+    return out
+
+
+def validate(data: dict, source: str) -> ExperimentConfig:
+    """Validate a nested dict (as read from TOML) against :data:`SCHEMA`."""
+    raw: dict[str, dict[str, Any]] = {}
+    for section in data:
+        if section not in SCHEMA:
+            raise UserError(source, section, "an unknown section",
+                            "one of " + ", ".join(SCHEMA))
+        if not isinstance(data[section], dict):
+            raise UserError(source, section, _type_name(data[section]), "a table")
+    for section, keys in SCHEMA.items():
+        given = data.get(section, {})
+        for key in given:
+            if key not in keys:
+                raise UserError(source, f"{section}.{key}", "an unknown key",
+                                "one of " + ", ".join(keys))
+        out = {}
+        for key, spec in keys.items():
+            dotted = f"{section}.{key}"
+            if key in given:
+                out[key] = _check_value(source, dotted, given[key], spec)
+            elif spec.default is REQUIRED:
+                raise UserError(source, dotted, "nothing", "a value (this key is required)")
+            else:
+                out[key] = copy.deepcopy(spec.default)
+        raw[section] = out
+    g = raw["genome"]
+    if bool(g["preset"]) == bool(g["path"]):
+        raise UserError(source, "genome", f"preset={g['preset']!r}, path={g['path']!r}",
+                        "exactly one of genome.preset and genome.path")
+    return ExperimentConfig(source=source, raw=raw)
+
+
+def _parse_override(text: str) -> tuple[list[str], Any]:
+    """``'motion.k_att=0.5'`` -> (['motion', 'k_att'], 0.5); bare words become strings."""
+    if "=" not in text:
+        raise UserError("--set", "", repr(text), "key=value, e.g. motion.k_att=0.5")
+    key, value_text = text.split("=", 1)
+    path = key.strip().split(".")
+    if len(path) < 2 or not all(path):
+        raise UserError("--set", "", repr(key), "a dotted key section.key, e.g. world.n_robots")
+    try:
+        value = tomllib.loads(f"v = {value_text}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = value_text  # a bare word: motion.search=alpha
+    return path, value
+
+
+def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    """Return a copy of ``data`` with each ``key=value`` of ``overrides`` set at its path."""
+    data = copy.deepcopy(data)
+    for text in overrides:
+        path, value = _parse_override(text)
+        node = data
+        for part in path[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise UserError("--set", ".".join(path), "a path through a non-table", "a key")
+        node[path[-1]] = value
+    return data
+
+
+def load_experiment(path: str | Path, overrides: list[str] = ()) -> ExperimentConfig:
+    """Read, override and validate an experiment TOML file."""
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise UserError(source, "", "no such file", "an experiment TOML file") from None
+    except OSError as err:
+        raise UserError(source, "", f"an unreadable file ({err.strerror})", "a TOML file") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise UserError(source, "", f"invalid TOML ({err})", "a valid TOML file") from None
+    data = apply_overrides(data, list(overrides))
+    return validate(data, source)

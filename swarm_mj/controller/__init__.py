@@ -1,0 +1,23 @@
+"""The per-robot controller's motion part: springs, search, wheel speeds.
+
+The growth part (genome, links, gradients) is :mod:`swarm_mj.growth`; the
+simulator (:mod:`swarm_mj.simulation`) runs both each tick.
+"""
+
+from swarm_mj.controller.drive import DriveParams
+from swarm_mj.controller.flock import (
+    FOLLOW,
+    HOME,
+    WAIT,
+    FlockController,
+    MotionParams,
+    RobotView,
+    Sensing,
+    robot_step,
+    robot_view,
+)
+
+__all__ = [
+    "DriveParams", "FlockController", "MotionParams", "RobotView", "Sensing", "robot_step",
+    "robot_view", "HOME", "FOLLOW", "WAIT",
+]

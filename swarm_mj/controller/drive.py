@@ -1,0 +1,64 @@
+"""From a commanded planar velocity to differential-drive wheel speeds.
+
+A robot is told a velocity vector ``(vx, vy)`` in its own frame (x forward, y left, m/s).
+It drives forward or backward, whichever needs the smaller turn, turns towards the
+vector at ``turn_gain * heading_error`` rad/s, and moves along its heading at the
+vector's projection onto it. Wheel speeds are saturated together (their ratio, and so
+the path's curvature, is kept). Commands slower than ``deadband`` stop the robot, so
+that a flock at spring equilibrium comes to rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    """Robot geometry and drive limits.
+
+    Attributes:
+        wheel_radius: m.
+        axle_track: distance between the wheels, m.
+        max_wheel_speed: rad/s.
+        turn_gain: yaw rate per radian of heading error, 1/s.
+        deadband: commanded speeds below this stop the robot, m/s.
+    """
+
+    wheel_radius: float
+    axle_track: float
+    max_wheel_speed: float
+    turn_gain: float
+    deadband: float
+
+
+def unicycle_to_wheels(v: np.ndarray, omega: np.ndarray, p: DriveParams) -> np.ndarray:
+    """Forward speed ``v`` (m/s) and yaw rate ``omega`` (rad/s), both (N,), to wheel
+    speeds (N, 2) ``[left, right]`` in rad/s, scaled down together to the wheel limit."""
+    half = 0.5 * p.axle_track
+    wheels = np.stack([(v - omega * half) / p.wheel_radius, (v + omega * half) / p.wheel_radius],
+                      axis=-1)
+    peak = np.max(np.abs(wheels), axis=-1, keepdims=True)
+    scale = np.where(peak > p.max_wheel_speed, p.max_wheel_speed / np.maximum(peak, 1e-300), 1.0)
+    return wheels * scale
+
+
+def velocity_to_unicycle(
+    vel: np.ndarray, p: DriveParams, reverse: bool | np.ndarray = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """Velocity commands (N, 2) in the robot frame to ``(v, omega)``, each (N,).
+
+    With ``reverse`` (per robot or for all), a vector behind the robot is followed
+    backwards rather than turned around to.
+    """
+    vx, vy = vel[:, 0], vel[:, 1]
+    speed = np.hypot(vx, vy)
+    angle = np.arctan2(vy, vx)
+    backwards = np.asarray(reverse) & (np.abs(angle) > 0.5 * np.pi)
+    err = np.where(backwards, angle - np.copysign(np.pi, angle), angle)
+    v = np.where(backwards, -speed * np.cos(err), speed * np.cos(err))
+    omega = p.turn_gain * err
+    moving = speed >= p.deadband
+    return np.where(moving, v, 0.0), np.where(moving, omega, 0.0)

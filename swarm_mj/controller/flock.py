@@ -1,0 +1,326 @@
+"""The motion part (step d) of every robot's controller: springs and search.
+
+Each robot decides from its local view only (:class:`RobotView`): the positions of its
+connections relative to itself, whether each is in the structure and linked to it, its
+IR ranges, whether a link request reached it, whether the connected-component flag
+reached it, and the direction of the flock's centre. Two paths compute the same thing:
+
+- :func:`robot_step`, the reference: one robot, from its own :class:`RobotView`;
+- :meth:`FlockController.step`, the fast path: all robots at once from the bulk
+  arrays the simulator already has (one Delaunay graph, one ray cast), handing each
+  robot exactly its slice. ``tests/controller`` checks both agree.
+
+Springs (MODEL.md section 5), between robot i and a connection j at distance d, with
+unit vector u from i to j: force ``k (d - L) u``. Linked and both in the structure:
+``k_att, L_att``; both in the structure, not linked: ``k_rep, L_rep``; otherwise
+``springs = "gamma"``: none, ``"delta"``: ``k_rep, L_rep``. Unit mapping: the summed
+force F (stiffness x metres) commands the velocity ``gain * F`` (m/s), capped at
+``speed_max``; see ``docs/experiments.md``.
+
+Search of free robots (not in the structure): in ``search = "alpha"``, every free robot;
+in ``"beta"``, a free robot that did not receive the flag this tick (one that did stays
+under the springs). Modes: HOME (drive to the flock centre), FOLLOW (front IR saw
+something: turn left, then follow it clockwise keeping it at ``follow_distance`` on the
+right-side sensors; lost for ``lost_time``: HOME), WAIT (alpha: a link request arrived:
+stand still for ``wait_time`` s, then FOLLOW again).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
+
+HOME, FOLLOW, WAIT = 0, 1, 2
+MODE_NAMES = ("home", "follow", "wait")
+
+
+@dataclass(frozen=True)
+class MotionParams:
+    """Everything the motion controller needs; lengths m, times s, speeds m/s.
+
+    ``ir_angles`` (8,) are the sensor directions in the robot frame (rad, 0 = forward,
+    positive = left).
+    """
+
+    springs: str
+    search: str
+    k_att: float
+    L_att: float
+    k_rep: float
+    L_rep: float
+    gain: float
+    speed_max: float
+    search_speed: float
+    follow_distance: float
+    wait_time: float
+    control_period: float
+    ir_range: float
+    ir_angles: np.ndarray
+    robot_radius: float
+    drive: DriveParams
+    lost_time: float = 4.0
+    follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
+
+    @property
+    def front(self) -> np.ndarray:
+        """(8,) bool: sensors within 30 degrees of straight ahead."""
+        return np.abs(self.ir_angles) <= np.radians(30.0)
+
+    @property
+    def right(self) -> np.ndarray:
+        """(8,) bool: sensors on the right side, -135 to -30 degrees."""
+        a = self.ir_angles
+        return (a < -np.radians(30.0)) & (a >= -np.radians(135.0))
+
+    @property
+    def search_turn_rate(self) -> float:
+        """Yaw rate of a search turn, rad/s: the search speed on the robot's rim."""
+        return self.search_speed / self.robot_radius
+
+
+@dataclass
+class RobotView:
+    """One robot's local view for one tick (robot frame: x forward, y left).
+
+    Attributes:
+        rel: (k, 2) positions of its k connections relative to it, m, in neighbour order.
+        nbr_in_structure: (k,) bool.
+        nbr_linked: (k,) bool, linked to this robot (either direction).
+        in_structure: whether this robot is in the structure.
+        ir: (8,) IR ranges, m (``ir_range`` = nothing seen).
+        request: a link request reached it this tick.
+        flag: the connected-component flag reached it this tick.
+        centre: (2,) direction of the flock's centre (any length; only its angle is used).
+    """
+
+    rel: np.ndarray
+    nbr_in_structure: np.ndarray
+    nbr_linked: np.ndarray
+    in_structure: bool
+    ir: np.ndarray
+    request: bool
+    flag: bool
+    centre: np.ndarray
+
+
+@dataclass
+class Sensing:
+    """The bulk inputs of one tick, from which every robot's view is a slice.
+
+    Attributes:
+        poses: (N, 3) x, y, yaw.
+        edges: (E, 2) int, connections i < j.
+        linked: (E,) bool, the two ends of the edge are linked.
+        in_structure: (N,) bool.
+        ir: (N, 8) m.
+        requests: (N,) bool.
+        flags: (N,) bool.
+        centre: (2,) the flock's centre of mass, world frame, m.
+    """
+
+    poses: np.ndarray
+    edges: np.ndarray
+    linked: np.ndarray
+    in_structure: np.ndarray
+    ir: np.ndarray
+    requests: np.ndarray
+    flags: np.ndarray
+    centre: np.ndarray
+
+
+def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Both directions of every edge, sorted by (owner, neighbour).
+
+    Returns ``(owner, other, edge_index)``, each (2E,): row r says robot ``owner[r]``
+    sees connection ``other[r]`` through undirected edge ``edge_index[r]``.
+    """
+    e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    owner = np.concatenate([e[:, 0], e[:, 1]])
+    other = np.concatenate([e[:, 1], e[:, 0]])
+    index = np.concatenate([np.arange(len(e)), np.arange(len(e))])
+    order = np.lexsort((other, owner))
+    return owner[order], other[order], index[order]
+
+
+def to_robot_frame(vec: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+    """World-frame vectors (M, 2) into the frames of robots with headings ``yaw`` (M,)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
+
+
+def spring_terms(
+    rel: np.ndarray,
+    self_in: np.ndarray,
+    nbr_in: np.ndarray,
+    linked: np.ndarray,
+    p: MotionParams,
+) -> np.ndarray:
+    """Spring force terms (M, 2) on robots from connections at ``rel`` (M, 2).
+
+    ``self_in``, ``nbr_in``, ``linked``: (M,) bool for each (robot, connection) pair.
+    """
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    both = self_in & nbr_in
+    att = both & linked
+    rep = (both & ~linked) | (~both & (p.springs == "delta"))
+    k = np.where(att, p.k_att, np.where(rep, p.k_rep, 0.0))
+    length = np.where(att, p.L_att, p.L_rep)
+    safe = np.where(d > 0.0, d, 1.0)
+    mag = np.where(d > 0.0, k * (d - length) / safe, 0.0)
+    return rel * mag[:, None]
+
+
+def spring_driven(in_structure: np.ndarray, flags: np.ndarray, p: MotionParams) -> np.ndarray:
+    """(N,) bool: robots that move under their springs rather than search."""
+    if p.search == "beta":
+        return in_structure | flags
+    return np.asarray(in_structure, dtype=bool)
+
+
+def behaviour(
+    force: np.ndarray,
+    driven: np.ndarray,
+    ir: np.ndarray,
+    requests: np.ndarray,
+    centre_dir: np.ndarray,
+    mode: np.ndarray,
+    timer: np.ndarray,
+    p: MotionParams,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Turn springs and search into wheel speeds, for M robots at once.
+
+    Args:
+        force: (M, 2) summed spring force, robot frame.
+        driven: (M,) bool, moves under springs (see :func:`spring_driven`).
+        ir: (M, 8) IR ranges, m.
+        requests: (M,) bool, a link request arrived this tick.
+        centre_dir: (M, 2) direction to the flock centre, robot frame.
+        mode, timer: (M,) the search state and its timer (s), from the last tick.
+
+    Returns:
+        ``(wheels (M, 2) rad/s, mode (M,), timer (M,))`` for the next tick.
+    """
+    dt = p.control_period
+    seen = ir < p.ir_range
+    front_seen = np.any(seen & p.front, axis=1)
+    right_dist = np.min(np.where(p.right, ir, np.inf), axis=1)
+    right_seen = right_dist < p.ir_range
+
+    # search state machine, for robots that are not spring driven
+    new_mode = mode.copy()
+    new_timer = timer + dt
+    to_wait = (p.search == "alpha") & requests
+    new_mode = np.where(to_wait, WAIT, new_mode)
+    new_timer = np.where(to_wait, 0.0, new_timer)
+    wait_over = (new_mode == WAIT) & (new_timer >= p.wait_time)
+    new_mode = np.where(wait_over, FOLLOW, new_mode)
+    start_follow = (new_mode == HOME) & front_seen
+    new_mode = np.where(start_follow, FOLLOW, new_mode)
+    # timer in FOLLOW counts the time the obstacle has been out of sight
+    in_contact = front_seen | right_seen
+    new_timer = np.where((new_mode == FOLLOW) & (in_contact | start_follow | wait_over), 0.0,
+                         new_timer)
+    lost = (new_mode == FOLLOW) & (new_timer >= p.lost_time)
+    new_mode = np.where(lost, HOME, new_mode)
+    new_mode = np.where(driven, HOME, new_mode)
+    new_timer = np.where(driven, 0.0, new_timer)
+
+    # springs -> velocity command, capped
+    vel = p.gain * force
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
+    v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True)
+
+    # HOME: forward towards the centre
+    norm = np.hypot(centre_dir[:, 0], centre_dir[:, 1])
+    home_vel = centre_dir * (p.search_speed / np.maximum(norm, 1e-12))[:, None]
+    home_vel = np.where((norm > 1e-9)[:, None], home_vel, 0.0)
+    v_home, w_home = velocity_to_unicycle(home_vel, p.drive, reverse=False)
+    w_home = np.clip(w_home, -p.search_turn_rate, p.search_turn_rate)
+
+    # FOLLOW: obstacle ahead -> turn left; on the right -> keep the distance; lost -> arc right
+    turn = p.search_turn_rate
+    w_track = np.clip(p.follow_gain * (p.follow_distance - right_dist), -turn, turn)
+    v_follow = np.where(front_seen, 0.0, np.where(right_seen, p.search_speed,
+                                                   0.5 * p.search_speed))
+    w_follow = np.where(front_seen, turn, np.where(right_seen, w_track, -0.5 * turn))
+
+    v = np.select([driven, new_mode == HOME, new_mode == FOLLOW], [v_spring, v_home, v_follow],
+                  0.0)
+    w = np.select([driven, new_mode == HOME, new_mode == FOLLOW], [w_spring, w_home, w_follow],
+                  0.0)
+    return unicycle_to_wheels(v, w, p.drive), new_mode.astype(np.int8), new_timer
+
+
+def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
+    """The slice of the bulk sensing that robot ``i`` is allowed to see."""
+    lo, hi = np.searchsorted(owner, [i, i + 1])
+    nbrs = other[lo:hi]
+    rel_w = s.poses[nbrs, :2] - s.poses[i, :2]
+    yaw = np.full(len(nbrs), s.poses[i, 2])
+    return RobotView(
+        rel=to_robot_frame(rel_w, yaw),
+        nbr_in_structure=s.in_structure[nbrs].copy(),
+        nbr_linked=s.linked[edge_index[lo:hi]].copy(),
+        in_structure=bool(s.in_structure[i]),
+        ir=s.ir[i].copy(),
+        request=bool(s.requests[i]),
+        flag=bool(s.flags[i]),
+        centre=to_robot_frame((s.centre - s.poses[i, :2])[None], s.poses[i, 2:3])[0],
+    )
+
+
+def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams):
+    """The reference controller of one robot: ``(wheels (2,), force (2,) robot frame,
+    mode, timer)`` from its own view and last search state."""
+    k = len(view.rel)
+    force = np.zeros(2)
+    if k:
+        terms = spring_terms(view.rel, np.full(k, view.in_structure), view.nbr_in_structure,
+                             view.nbr_linked, p)
+        for term in terms:  # summed in neighbour order, as a robot would
+            force = force + term
+    driven = spring_driven(np.array([view.in_structure]), np.array([view.flag]), p)
+    wheels, new_mode, new_timer = behaviour(
+        force[None], driven, view.ir[None], np.array([view.request]), view.centre[None],
+        np.array([mode], dtype=np.int8), np.array([timer]), p,
+    )
+    return wheels[0], force, int(new_mode[0]), float(new_timer[0])
+
+
+@dataclass
+class FlockController:
+    """The motion controllers of all N robots, run together (the fast path).
+
+    Holds each robot's search state: ``mode`` (N,) int8 and ``timer`` (N,) s.
+    """
+
+    params: MotionParams
+    n: int
+    mode: np.ndarray = field(init=False)
+    timer: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        self.mode = np.full(self.n, HOME, dtype=np.int8)
+        self.timer = np.zeros(self.n)
+
+    def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
+        """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
+        p, n = self.params, self.n
+        owner, other, eidx = directed_edges(s.edges, n)
+        yaw = s.poses[:, 2]
+        rel = to_robot_frame(s.poses[other, :2] - s.poses[owner, :2], yaw[owner])
+        terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
+        force = np.zeros((n, 2))
+        np.add.at(force, owner, terms)  # unbuffered, in (owner, neighbour) order
+        centre_dir = to_robot_frame(s.centre[None, :] - s.poses[:, :2], yaw)
+        driven = spring_driven(s.in_structure, s.flags, p)
+        wheels, self.mode, self.timer = behaviour(force, driven, s.ir, s.requests, centre_dir,
+                                                  self.mode, self.timer, p)
+        c, si = np.cos(yaw), np.sin(yaw)
+        world_force = np.stack([c * force[:, 0] - si * force[:, 1],
+                                si * force[:, 0] + c * force[:, 1]], axis=-1)
+        return wheels, world_force

@@ -1,0 +1,148 @@
+"""Motion controller: springs, search, drive; the fast path equals the per-robot reference."""
+
+import numpy as np
+import pytest
+
+from swarm_mj.controller import (
+    FOLLOW,
+    HOME,
+    WAIT,
+    DriveParams,
+    FlockController,
+    MotionParams,
+    Sensing,
+    robot_step,
+    robot_view,
+)
+from swarm_mj.controller.drive import unicycle_to_wheels, velocity_to_unicycle
+from swarm_mj.controller.flock import directed_edges
+
+ANGLES = np.radians([18, 54, 90, 144, -144, -90, -54, -18])
+DRIVE = DriveParams(wheel_radius=0.015, axle_track=0.09, max_wheel_speed=13.0, turn_gain=3.0,
+                    deadband=0.004)
+
+
+def params(**kw) -> MotionParams:
+    base = dict(springs="gamma", search="alpha", k_att=1.0, L_att=0.2, k_rep=0.5, L_rep=0.6,
+                gain=2.0, speed_max=0.15, search_speed=0.1, follow_distance=0.02,
+                wait_time=3.0, control_period=0.1, ir_range=0.05, ir_angles=ANGLES,
+                robot_radius=0.054, drive=DRIVE)
+    base.update(kw)
+    return MotionParams(**base)
+
+
+def sensing(poses, edges, linked, inside, ir=None, requests=None, flags=None):
+    n = len(poses)
+    return Sensing(
+        poses=np.asarray(poses, float), edges=np.asarray(edges, np.int64).reshape(-1, 2),
+        linked=np.asarray(linked, bool), in_structure=np.asarray(inside, bool),
+        ir=np.full((n, 8), 0.05) if ir is None else ir,
+        requests=np.zeros(n, bool) if requests is None else requests,
+        flags=np.zeros(n, bool) if flags is None else flags,
+        centre=np.asarray(poses, float)[:, :2].mean(axis=0),
+    )
+
+
+def test_linked_pair_beyond_free_length_attracts_and_closer_repels():
+    p = params()
+    fc = FlockController(p, 2)
+    _, f = fc.step(sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [True], [True, True]))
+    assert f[0, 0] == pytest.approx(1.0 * (0.3 - 0.2)) and f[1, 0] == pytest.approx(-0.1)
+    _, f = fc.step(sensing([[0, 0, 0], [0.1, 0, 0]], [[0, 1]], [True], [True, True]))
+    assert f[0, 0] < 0 < f[1, 0]
+
+
+def test_unlinked_structure_robots_repel_and_gamma_ignores_free_robots():
+    p = params()
+    _, f = FlockController(p, 2).step(
+        sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [False], [True, True]))
+    assert f[0, 0] == pytest.approx(0.5 * (0.3 - 0.6))
+    _, f = FlockController(p, 2).step(
+        sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [False], [True, False]))
+    assert np.all(f == 0)
+    _, f = FlockController(params(springs="delta", search="beta"), 2).step(
+        sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [False], [True, False],
+                flags=np.array([True, True])))
+    assert f[0, 0] == pytest.approx(-0.15) and f[1, 0] == pytest.approx(0.15)
+
+
+def test_drive_forward_backward_turn_and_deadband():
+    v, w = velocity_to_unicycle(np.array([[0.1, 0.0], [-0.1, 0.0], [0.0, 0.1], [0.001, 0]]),
+                                DRIVE)
+    assert v[0] == pytest.approx(0.1) and w[0] == 0
+    assert v[1] == pytest.approx(-0.1) and w[1] == pytest.approx(0)  # backwards, no turn
+    assert w[2] == pytest.approx(3.0 * np.pi / 2) and v[2] == pytest.approx(0, abs=1e-12)
+    assert v[3] == 0 and w[3] == 0
+    wheels = unicycle_to_wheels(np.array([0.1, 1.0]), np.array([0.0, 0.0]), DRIVE)
+    assert wheels[0] == pytest.approx([0.1 / 0.015] * 2)
+    assert np.abs(wheels[1]).max() == pytest.approx(13.0)  # saturated, ratio kept
+
+
+def test_isolated_free_robot_heads_for_the_centre():
+    p = params()
+    fc = FlockController(p, 3)
+    poses = [[0, 0, np.pi / 2], [1, 0, 0], [1, 0.1, 0]]  # robot 0 faces +y, centre at +x
+    wheels, _ = fc.step(sensing(poses, np.zeros((0, 2)), [], [False, True, True]))
+    assert wheels[0, 0] > wheels[0, 1]  # turns right, towards the centre
+    assert fc.mode[0] == HOME
+
+
+def test_alpha_follows_an_obstacle_then_waits_on_a_request():
+    p = params()
+    fc = FlockController(p, 2)
+    ir = np.full((2, 8), 0.05)
+    ir[0, 0] = ir[0, 7] = 0.01  # front sensors see something
+    s = sensing([[0, 0, 0], [1, 0, 0]], np.zeros((0, 2)), [], [False, True], ir=ir)
+    wheels, _ = fc.step(s)
+    assert fc.mode[0] == FOLLOW and wheels[0, 1] > 0 > wheels[0, 0]  # turns left in place
+    s.requests = np.array([True, False])
+    wheels, _ = fc.step(s)
+    assert fc.mode[0] == WAIT and np.all(wheels[0] == 0)
+    s.requests = np.array([False, False])
+    for _ in range(int(round(p.wait_time / p.control_period))):
+        fc.step(s)
+    assert fc.mode[0] == FOLLOW
+
+
+def test_fast_path_equals_per_robot_reference_on_random_scenes():
+    rng = np.random.default_rng(3)
+    for springs, search in [("gamma", "alpha"), ("delta", "beta")]:
+        p = params(springs=springs, search=search)
+        for _ in range(20):
+            n = int(rng.integers(2, 30))
+            poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+            pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
+                              if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
+            s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.5,
+                        ir=np.where(rng.random((n, 8)) < 0.3, rng.uniform(0, 0.05, (n, 8)),
+                                    0.05),
+                        requests=rng.random(n) < 0.2, flags=rng.random(n) < 0.5)
+            fc = FlockController(p, n)
+            fc.mode = rng.integers(0, 3, n).astype(np.int8)
+            fc.timer = rng.uniform(0, 5, n)
+            modes, timers = fc.mode.copy(), fc.timer.copy()
+            wheels, _ = fc.step(s)
+            owner, other, eidx = directed_edges(s.edges, n)
+            for i in range(n):
+                w, _, m, t = robot_step(robot_view(s, i, owner, other, eidx), int(modes[i]),
+                                        float(timers[i]), p)
+                np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
+                assert m == fc.mode[i] and t == pytest.approx(fc.timer[i])
+
+
+def test_decisions_ignore_robots_outside_the_connections():
+    p = params(springs="delta", search="beta")
+    rng = np.random.default_rng(0)
+    n = 12
+    poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    edges = np.array([[0, 1], [0, 2], [1, 2], [3, 4], [5, 6]])
+    inside = np.array([True] * 3 + [False] * 9)
+    base = sensing(poses, edges, [True, False, True, False, False], inside)
+    moved = poses.copy()
+    moved[3:, :2] += rng.uniform(-5, 5, (n - 3, 2))
+    other = sensing(moved, edges, [True, False, True, False, False], inside)
+    for s in (base, other):
+        s.centre = np.array([0.5, 0.5])  # the camera's flock direction is given, not derived
+    w1, _ = FlockController(p, n).step(base)
+    w2, _ = FlockController(p, n).step(other)
+    assert np.array_equal(w1[:3], w2[:3])

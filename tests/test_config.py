@@ -1,0 +1,89 @@
+"""Experiment files: every shipped file validates; every mistake is one precise error."""
+
+from pathlib import Path
+
+import pytest
+
+from swarm_mj.config import apply_overrides, load_experiment, validate
+from swarm_mj.errors import UserError
+
+EXPERIMENTS = sorted(Path(__file__).parents[1].joinpath("experiments").glob("*.toml"))
+BASE = {"genome": {"preset": "chain"}, "world": {"n_robots": 4}}
+
+
+def test_the_paper_experiments_are_shipped_and_valid():
+    names = {p.stem for p in EXPERIMENTS}
+    assert {"fig4_creature", "fig5_creature", "fig5h_chain9", "fig5i_t3p6"} <= names
+    for path in EXPERIMENTS:
+        cfg = load_experiment(path)
+        assert cfg.world.n_robots >= 9
+        assert cfg.name == path.stem
+
+
+def test_paper_parameters_at_psiswarm_scale():
+    d = 0.108
+    fig4 = load_experiment("experiments/fig4_creature.toml")
+    assert fig4.medium.cutoff == pytest.approx(3.56 * d)
+    assert fig4.motion.L_att == pytest.approx(1.8 * d)
+    assert fig4.motion.L_rep == pytest.approx(5.4 * d)
+    assert (fig4.motion.k_att, fig4.motion.k_rep) == (1.0, 0.5)
+    assert (fig4.motion.search, fig4.motion.springs) == ("alpha", "gamma")
+    fig5 = load_experiment("experiments/fig5_creature.toml")
+    assert (fig5.medium.cutoff, fig5.motion.L_att, fig5.motion.L_rep) == (0.432, 0.11, 0.324)
+    assert (fig5.motion.k_att, fig5.motion.k_rep) == (0.6, 0.42)
+    assert fig5.world.arena_size == (1.70, 1.80)
+
+
+def _error(data, source="exp.toml") -> str:
+    with pytest.raises(UserError) as info:
+        validate(data, source)
+    return str(info.value)
+
+
+@pytest.mark.parametrize(
+    "patch, where, expected",
+    [
+        ({"world": {"n_robots": 4, "speed": 1}}, "world.speed", "one of"),
+        ({"wrold": {}}, "wrold", "one of"),
+        ({"world": {"n_robots": "4"}}, "world.n_robots", "an integer"),
+        ({"world": {"n_robots": 0}}, "world.n_robots", "in [1"),
+        ({"world": {"n_robots": 4, "fidelity": "toy"}}, "world.fidelity", "planar"),
+        ({"motion": {"k_att": -1}}, "motion.k_att", ">= 0"),
+        ({"world": {"n_robots": 4, "arena_size": [1]}}, "world.arena_size", "pair"),
+        ({"genome": {"preset": "chain", "params": {"xN": 1.5}}}, "genome.params.xN", "integer"),
+        ({"genome": {}}, "genome", "exactly one"),
+        ({"world": {"n_robots": 4, "obstacles": [{"kind": "cone"}]}}, "world.obstacles[0].kind",
+         "'box'"),
+    ],
+)
+def test_each_mistake_names_file_key_found_and_expected(patch, where, expected):
+    data = {**BASE, **patch}
+    msg = _error(data)
+    assert msg.startswith(f"exp.toml: {where}: found ")
+    assert expected in msg
+    assert "\n" not in msg
+
+
+def test_missing_required_key():
+    assert "world.n_robots" in _error({"genome": {"preset": "chain"}})
+
+
+def test_set_overrides_by_dotted_path_and_are_validated():
+    data = apply_overrides(BASE, ["motion.k_att=0.25", "motion.search=alpha",
+                                  "world.arena_size=[2.0, 2.5]"])
+    cfg = validate(data, "x.toml")
+    assert cfg.motion.k_att == 0.25 and cfg.motion.search == "alpha"
+    assert cfg.world.arena_size == (2.0, 2.5)
+    with pytest.raises(UserError, match="motion.k_atx"):
+        validate(apply_overrides(BASE, ["motion.k_atx=1"]), "x.toml")
+    with pytest.raises(UserError, match="--set"):
+        apply_overrides(BASE, ["motion.k_att"])
+
+
+def test_bad_toml_and_missing_file(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[world\nn_robots = 3\n")
+    with pytest.raises(UserError, match="bad.toml: found invalid TOML"):
+        load_experiment(bad)
+    with pytest.raises(UserError, match="no such file"):
+        load_experiment(tmp_path / "missing.toml")
