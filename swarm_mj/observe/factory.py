@@ -1,0 +1,147 @@
+"""Observer options of the CLI, and the sinks they make.
+
+    --rerun off | save [PATH.rrd] | spawn | serve     (default off; save -> DIR/recording.rrd)
+    --rerun-port PORT                                 (spawn / serve; default 9876)
+    --video PATH.mp4        top-down 2D video
+    --video-3d PATH.mp4     MuJoCo render from the "top" camera
+    --video-fps FPS         frames per second of sim time (default 10)
+    --video-size WxH        pixels (default 720x720 for 2D, 640x480 for 3D)
+
+:func:`observers_from_args` always adds the final picture (``DIR/final.png``). Bad values
+raise :class:`swarm_mj.errors.UserError` (one line on the CLI). Nothing heavy is imported
+here; the rerun and MuJoCo imports happen when a sink starts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from swarm_mj.errors import UserError
+from swarm_mj.observe.headless import ensure_headless_gl
+
+RERUN_MODES = ("off", "save", "spawn", "serve")
+DEFAULT_RRD = "recording.rrd"
+DEFAULT_FPS = 10.0
+
+
+def add_observer_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the observer options to ``parser`` (a ``run``-like sub-command)."""
+    ensure_headless_gl()  # before anything imports mujoco
+    g = parser.add_argument_group("observers")
+    g.add_argument(
+        "--rerun",
+        nargs="+",
+        default=["off"],
+        metavar="MODE",
+        help="rerun recording: off (default) | save [PATH.rrd] (default DIR/recording.rrd) "
+        "| spawn (local viewer) | serve (gRPC on 127.0.0.1 only)",
+    )
+    g.add_argument("--rerun-port", default="9876", metavar="PORT", help="port for spawn/serve")
+    g.add_argument("--video", default=None, metavar="PATH.mp4", help="top-down 2D video")
+    g.add_argument(
+        "--video-3d", default=None, metavar="PATH.mp4", help="MuJoCo render, camera 'top'"
+    )
+    g.add_argument(
+        "--video-fps", default=str(DEFAULT_FPS), metavar="FPS", help="video frames per sim second"
+    )
+    g.add_argument("--video-size", default=None, metavar="WxH", help="video size in pixels")
+
+
+def parse_rerun(values: list[str] | str | None, out_dir: Path) -> tuple[str, Path | None]:
+    """``--rerun`` values -> (mode, path or None)."""
+    if values is None:
+        return "off", None
+    if isinstance(values, str):
+        values = [values]
+    values = list(values)
+    mode = values[0] if values else ""
+    if mode not in RERUN_MODES:
+        raise UserError("--rerun", "", repr(mode), f"one of {', '.join(RERUN_MODES)}")
+    extra = values[1:]
+    if mode == "save":
+        if len(extra) > 1:
+            raise UserError("--rerun", "save", " ".join(extra), "at most one PATH.rrd")
+        if not extra:
+            return mode, out_dir / DEFAULT_RRD
+        path = Path(extra[0])
+        if path.suffix != ".rrd":
+            raise UserError("--rerun", "save", repr(extra[0]), "a path ending in .rrd")
+        return mode, path
+    if extra:
+        raise UserError("--rerun", mode, " ".join(extra), f"nothing after '{mode}'")
+    return mode, None
+
+
+def _port(text) -> int:
+    try:
+        port = int(text)
+    except (TypeError, ValueError):
+        port = -1
+    if not 1 <= port <= 65535:
+        raise UserError("--rerun-port", "", repr(text), "an integer port 1..65535")
+    return port
+
+
+def _fps(text) -> float:
+    try:
+        fps = float(text)
+    except (TypeError, ValueError):
+        fps = -1.0
+    if not 0 < fps <= 1000:
+        raise UserError("--video-fps", "", repr(text), "a number of frames per second in (0, 1000]")
+    return fps
+
+
+def _size(text, default: tuple[int, int]) -> tuple[int, int]:
+    if text is None:
+        return default
+    parts = str(text).lower().split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        w = h = -1
+    if not (16 <= w <= 8192 and 16 <= h <= 8192):
+        raise UserError("--video-size", "", repr(text), "WIDTHxHEIGHT, 16..8192 pixels each")
+    return w - w % 2, h - h % 2
+
+
+def _mp4(option: str, text) -> Path | None:
+    if text is None:
+        return None
+    path = Path(text)
+    if path.suffix.lower() != ".mp4":
+        raise UserError(option, "", repr(str(text)), "a path ending in .mp4")
+    return path
+
+
+def observers_from_args(args: argparse.Namespace, out_dir: Path) -> list:
+    """The sinks the parsed options ask for; the final picture is always the last one."""
+    from swarm_mj.observe.final_picture import FinalPictureObserver
+
+    out_dir = Path(out_dir)
+    mode, rrd = parse_rerun(getattr(args, "rerun", None), out_dir)
+    video = _mp4("--video", getattr(args, "video", None))
+    video3d = _mp4("--video-3d", getattr(args, "video_3d", None))
+    fps = _fps(getattr(args, "video_fps", DEFAULT_FPS))
+    size_text = getattr(args, "video_size", None)
+    port = _port(getattr(args, "rerun_port", 9876))
+    observers: list = []
+    if mode != "off":
+        from swarm_mj.observe.rerun_sink import RerunObserver
+
+        observers.append(
+            RerunObserver(mode, rrd, grpc_port=port, linger=mode == "serve" and sys.stdin.isatty())
+        )
+    if video is not None:
+        from swarm_mj.observe.video2d import Video2DObserver
+
+        observers.append(Video2DObserver(video, fps=fps, size=_size(size_text, (720, 720))))
+    if video3d is not None:
+        ensure_headless_gl()
+        from swarm_mj.observe.video3d import Video3DObserver
+
+        observers.append(Video3DObserver(video3d, fps=fps, size=_size(size_text, (640, 480))))
+    observers.append(FinalPictureObserver(out_dir / "final.png"))
+    return observers
