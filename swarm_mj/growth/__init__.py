@@ -1,0 +1,37 @@
+"""The growth core: neighbourhoods, ports, links, gradients and genomes (no MuJoCo).
+
+Public API::
+
+    from swarm_mj.growth import (OPEN, BUSY, CLOSED, Graph, pruned_delaunay, complete_graph,
+        Genome, load_genome, Medium, Growth, classify, target_structure)
+
+Modules: :mod:`.ports` (state codes), :mod:`.neighbourhood` (graphs), :mod:`.expr`
+(expression parser and evaluators), :mod:`.genome` (genome files), :mod:`.medium` (the
+lossy radio), :mod:`.engine` (the per-agent growth loop), :mod:`.phenotype` (target trees
+and classification). The genome format and the link protocol are in ``docs/genome.md``.
+"""
+
+from swarm_mj.growth.engine import Growth, StepReport
+from swarm_mj.growth.genome import Genome, load_genome
+from swarm_mj.growth.medium import Medium, Message
+from swarm_mj.growth.neighbourhood import CompleteGraph, Graph, complete_graph, pruned_delaunay
+from swarm_mj.growth.phenotype import TargetTree, classify, target_structure
+from swarm_mj.growth.ports import (
+    ACCEPTING,
+    BUSY,
+    CLOSED,
+    INTEGRATED,
+    OPEN,
+    RECRUITING,
+    ROBOT_STATE_NAMES,
+    STATE_NAMES,
+    UNDEFINED,
+)
+
+__all__ = [
+    "OPEN", "BUSY", "CLOSED", "ACCEPTING", "RECRUITING", "INTEGRATED", "UNDEFINED",
+    "STATE_NAMES", "ROBOT_STATE_NAMES",
+    "Graph", "CompleteGraph", "pruned_delaunay", "complete_graph",
+    "Genome", "load_genome", "Medium", "Message", "Growth", "StepReport",
+    "classify", "target_structure", "TargetTree",
+]

@@ -1,0 +1,466 @@
+"""The growth engine: genome, link protocol and gradients for N agents, one step at a time.
+
+State (N agents, P port types; row i belongs to agent i and only agent i writes it):
+
+* ``grad``: ``(N, P)`` int32 gradients, -1 = undefined;
+* ``in_state``, ``out_state``: ``(N, P)`` int8 port states OPEN/BUSY/CLOSED
+  (BUSY = the port holds its capacity of links);
+* per agent, an :class:`AgentLinks` record: its committed links, its pending handshake
+  (at most one), request ids, round-robin pointer and recent refusals.
+
+One :meth:`Growth.step` is, for every agent: (a) apply the genome to its ports; (b) run the
+link protocol on its inbox and neighbour list; (c) read its parent's gradient messages and
+send its own gradients to its children. Messages travel through the :class:`Medium` and
+only over connections of the graph of the step they are delivered in.
+
+The link protocol (full description in ``docs/genome.md``) is a 3-way handshake with
+request ids: ``REQUEST(j->i) -> ACCEPT | REFUSE (i->j) -> CONFIRM | ABORT (j->i)``. The
+recruiter j decides: it commits when an ACCEPT arrives while its port is still open, and
+aborts on timeout; the acceptor i commits on CONFIRM, drops on ABORT, and retransmits its
+ACCEPT until one of them arrives (it never gives up alone, so j committed => i committed
+or pending). Every reply is idempotent: j answers a repeated ACCEPT from its record
+(CONFIRM if the link exists, else ABORT), i answers a repeated REQUEST with its last answer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from swarm_mj.growth.genome import Genome
+from swarm_mj.growth.medium import Medium, Message
+from swarm_mj.growth.neighbourhood import Graph
+from swarm_mj.growth.ports import (
+    ACCEPTING,
+    BUSY,
+    CLOSED,
+    INTEGRATED,
+    OPEN,
+    RECRUITING,
+    STATE_NAMES,
+    UNDEFINED,
+    gradient_name,
+)
+
+REQUEST, ACCEPT, REFUSE, CONFIRM, ABORT, GRAD = (
+    "REQUEST", "ACCEPT", "REFUSE", "CONFIRM", "ABORT", "GRAD")
+_RESOLUTIONS = (ACCEPT, REFUSE, CONFIRM, ABORT)
+RECRUITER, ACCEPTOR = "recruiter", "acceptor"
+
+
+@dataclass
+class Pending:
+    """A handshake in progress: this agent's role, its peer, the port and request id."""
+
+    role: str
+    peer: int
+    port: int
+    rid: int
+    since: int  # step it started
+    last_tx: int  # step of the last (re)transmission
+
+
+@dataclass
+class AgentLinks:
+    """The protocol state of one agent (its own memory; nobody else reads it)."""
+
+    in_links: list[tuple[int, int, int]] = field(default_factory=list)  # (parent, port, rid)
+    out_links: list[tuple[int, int, int]] = field(default_factory=list)  # (child, port, rid)
+    pending: Pending | None = None
+    next_rid: int = 1
+    last_rid_from: dict[int, int] = field(default_factory=dict)  # sender -> last request id
+    refused_until: dict[int, int] = field(default_factory=dict)  # neighbour -> step
+    rr_last: dict[int, int] = field(default_factory=dict)  # port -> last neighbour asked
+    port_rr: int = 0  # next port to try first
+
+    def linked_with(self, k: int) -> bool:
+        return any(c == k for c, _, _ in self.out_links) or any(
+            p == k for p, _, _ in self.in_links)
+
+    def as_tuple(self) -> tuple:
+        pend = None if self.pending is None else tuple(vars(self.pending).values())
+        return (tuple(self.in_links), tuple(self.out_links), pend, self.next_rid,
+                tuple(sorted(self.last_rid_from.items())),
+                tuple(sorted(self.refused_until.items())), tuple(sorted(self.rr_last.items())),
+                self.port_rr)
+
+
+@dataclass
+class AgentView:
+    """The slice of the engine arrays that belongs to one agent (row views, writable)."""
+
+    i: int
+    grad: np.ndarray  # (P,)
+    in_state: np.ndarray  # (P,)
+    out_state: np.ndarray  # (P,)
+    in_count: np.ndarray  # (P,)
+    out_count: np.ndarray  # (P,)
+    in_structure: bool
+
+
+@dataclass
+class StepReport:
+    """What one step did: its index, the links committed (parent, child, port index)."""
+
+    step: int
+    new_links: list[tuple[int, int, int]]
+    events: list[str]
+    messages_sent: int
+    messages_dropped: int
+
+
+class Growth:
+    """Programmable network growth of ``n_agents`` agents running ``genome``.
+
+    Args:
+        genome: the genome every agent runs.
+        n_agents: N >= 1.
+        medium: the radio :class:`Medium` (loss, latency, duplication).
+        seed_agent: the index of the seed.
+        vectorised: apply the genome to all agents with numpy (default) or agent by agent
+            with the reference evaluator (same result; slower).
+        retry: steps between retransmissions; default ``2 * (max latency + 1) + 1``.
+        timeout: steps a recruiter waits for a reply before aborting; default ``3 * retry``.
+        refuse_memory: steps a recruiter skips a neighbour that refused it; default ``retry``.
+    """
+
+    def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
+                 vectorised: bool = True, retry: int | None = None,
+                 timeout: int | None = None, refuse_memory: int | None = None):
+        n = int(n_agents)
+        if n < 1:
+            raise ValueError(f"n_agents must be >= 1, got {n_agents}")
+        if not 0 <= seed_agent < n:
+            raise ValueError(f"seed_agent must be in 0..{n - 1}, got {seed_agent}")
+        self.genome = genome
+        self.n = n
+        self.medium = medium
+        self.seed_agent = int(seed_agent)
+        self.vectorised = vectorised
+        p = genome.n_ports
+        self.retry = int(retry) if retry else 2 * (medium.max_latency + 1) + 1
+        self.timeout = int(timeout) if timeout else 3 * self.retry
+        self.refuse_memory = int(refuse_memory) if refuse_memory else self.retry
+        oth, sd = genome.other_init, genome.seed_init
+        self.grad = np.tile(np.asarray(oth.grad, dtype=np.int32), (n, 1))
+        self.in_state = np.tile(np.asarray(oth.in_state, dtype=np.int8), (n, 1))
+        self.out_state = np.tile(np.asarray(oth.out_state, dtype=np.int8), (n, 1))
+        self.grad[seed_agent] = sd.grad
+        self.in_state[seed_agent] = sd.in_state
+        self.out_state[seed_agent] = sd.out_state
+        self.in_count = np.zeros((n, p), dtype=np.int32)
+        self.out_count = np.zeros((n, p), dtype=np.int32)
+        self._in_struct = np.zeros(n, dtype=bool)
+        self._in_struct[seed_agent] = True
+        self._cap_in = np.asarray(genome.capacity_in, dtype=np.int32)
+        self._cap_out = np.asarray(genome.capacity_out, dtype=np.int32)
+        self._agents: dict[int, AgentLinks] = {}
+        self.requests_received = np.zeros(n, dtype=bool)
+        self.events: list[str] = []
+        self.step_count = 0
+        self._new_links: list[tuple[int, int, int]] = []
+        self._outbox: list[Message] = []
+
+    # ------------------------------------------------------------------ public state
+    @property
+    def messages_sent(self) -> int:
+        return self.medium.messages_sent
+
+    @property
+    def messages_dropped(self) -> int:
+        return self.medium.messages_dropped
+
+    def agent(self, i: int) -> AgentLinks:
+        """The protocol record of agent ``i`` (created on first use)."""
+        rec = self._agents.get(i)
+        if rec is None:
+            rec = self._agents[i] = AgentLinks()
+        return rec
+
+    def links(self) -> np.ndarray:
+        """``(L, 3)`` int64 rows ``(parent, child, port index)``, sorted; committed at both ends."""
+        child_side = {(p, i, port) for i, rec in self._agents.items()
+                      for p, port, _ in rec.in_links}
+        parent_side = {(j, c, port) for j, rec in self._agents.items()
+                       for c, port, _ in rec.out_links}
+        rows = sorted(child_side & parent_side)
+        return np.asarray(rows, dtype=np.int64).reshape(-1, 3)
+
+    def in_structure(self) -> np.ndarray:
+        """``(N,)`` bool: the seed, or an agent holding at least one committed link."""
+        return self._in_struct.copy()
+
+    def robot_state(self) -> np.ndarray:
+        """``(N,)`` int8: ACCEPTING, RECRUITING (in structure, an open output) or INTEGRATED."""
+        out = np.full(self.n, ACCEPTING, dtype=np.int8)
+        recruiting = (self.out_state == OPEN).any(axis=1)
+        out[self._in_struct & recruiting] = RECRUITING
+        out[self._in_struct & ~recruiting] = INTEGRATED
+        return out
+
+    def pending(self) -> dict[int, Pending]:
+        """Agent -> its pending handshake, for the agents that have one."""
+        return {i: rec.pending for i, rec in self._agents.items() if rec.pending is not None}
+
+    def consistency_errors(self) -> list[str]:
+        """Violations of the link invariants (empty when all hold). For tests and checks.
+
+        * a port never holds more links than its capacity, and a full port is BUSY;
+        * a link committed at the parent is committed or pending (same request id) at the
+          child, and a link committed at the child is committed at the parent.
+        """
+        errs = []
+        if np.any(self.in_count > self._cap_in) or np.any(self.out_count > self._cap_out):
+            errs.append("a port over capacity")
+        full_in = self.in_count >= self._cap_in
+        full_out = self.out_count >= self._cap_out
+        if np.any(full_in != (self.in_state == BUSY)) or np.any(
+                full_out != (self.out_state == BUSY)):
+            errs.append("busy state does not match link count")
+        for j, rec in self._agents.items():
+            for c, port, rid in rec.out_links:
+                crec = self._agents.get(c)
+                ok = crec is not None and (
+                    (j, port, rid) in crec.in_links
+                    or (crec.pending is not None and crec.pending.role == ACCEPTOR
+                        and (crec.pending.peer, crec.pending.port, crec.pending.rid)
+                        == (j, port, rid)))
+                if not ok:
+                    errs.append(f"link {j}->{c} on port {port} committed at {j} only")
+            for par, port, rid in rec.in_links:
+                prec = self._agents.get(par)
+                if prec is None or (j, port, rid) not in prec.out_links:
+                    errs.append(f"link {par}->{j} on port {port} committed at {j} only")
+        return errs
+
+    def quiescent(self, graph: Graph) -> bool:
+        """Nothing more can happen on ``graph``.
+
+        True when no handshake message is in flight, no handshake is pending, every
+        child's gradients agree with its parent's, the genome changes nothing any more, and
+        no connected pair (j in the structure with an open out-port p, i with an open
+        in-port p) exists.
+        """
+        if self.medium.in_flight_kinds() - {GRAD}:
+            return False
+        if any(rec.pending is not None for rec in self._agents.values()):
+            return False
+        for par, child, port in self.links():
+            if self.grad[child, port] != _child_grad(int(self.grad[par, port])):
+                return False
+        g, i, o = self.grad.copy(), self.in_state.copy(), self.out_state.copy()
+        self.genome.apply_all(g, i, o)
+        if not (np.array_equal(g, self.grad) and np.array_equal(i, self.in_state)
+                and np.array_equal(o, self.out_state)):
+            return False
+        a = (self.out_state == OPEN) & self._in_struct[:, None]
+        b = self.in_state == OPEN
+        return not graph.any_pair(a, b)
+
+    def state_bytes(self) -> bytes:
+        """A deterministic serialisation of the whole growth state (for hashing)."""
+        agents = tuple((i, rec.as_tuple()) for i, rec in sorted(self._agents.items()))
+        head = repr((self.step_count, agents, self.medium.state_tuple(),
+                     self.medium.messages_sent, self.medium.messages_dropped)).encode()
+        return b"".join([head, self.grad.tobytes(), self.in_state.tobytes(),
+                         self.out_state.tobytes(), self._in_struct.tobytes()])
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, graph: Graph) -> StepReport:
+        """Advance every agent by one step on the connections ``graph``."""
+        if graph.n != self.n:
+            raise ValueError(f"graph has {graph.n} agents, growth has {self.n}")
+        now = self.step_count
+        sent0, dropped0 = self.medium.messages_sent, self.medium.messages_dropped
+        before = (self.grad.copy(), self.in_state.copy(), self.out_state.copy())
+        self.events = []
+        self._new_links = []
+        self.requests_received[:] = False
+        inbox = self.medium.deliver(now, graph)
+
+        # (a) genome -> ports
+        if self.vectorised:
+            self.genome.apply_all(self.grad, self.in_state, self.out_state)
+        else:
+            for i in range(self.n):
+                self.genome.apply_agent(self.grad[i], self.in_state[i], self.out_state[i])
+
+        # (b) link protocol, for the agents that have something to do
+        recruiters = np.flatnonzero(self._in_struct & (self.out_state == OPEN).any(axis=1))
+        active = set(recruiters.tolist())
+        active.update(i for i, msgs in inbox.items() if any(m.kind != GRAD for m in msgs))
+        active.update(i for i, rec in self._agents.items() if rec.pending is not None)
+        for i in sorted(active):
+            msgs = [m for m in inbox.get(i, ()) if m.kind != GRAD]
+            self._handshake(i, now, msgs, graph.neighbours(i))
+
+        # (c) gradients
+        grad_agents = {i for i, msgs in inbox.items() if any(m.kind == GRAD for m in msgs)}
+        grad_agents.update(i for i, rec in self._agents.items() if rec.out_links)
+        for i in sorted(grad_agents):
+            self._gradients(i, now, [m for m in inbox.get(i, ()) if m.kind == GRAD])
+
+        self._log_changes(before)
+        self.step_count += 1
+        return StepReport(now, list(self._new_links), list(self.events),
+                          self.medium.messages_sent - sent0,
+                          self.medium.messages_dropped - dropped0)
+
+    def run(self, graph: Graph, max_steps: int) -> int:
+        """Step on a static ``graph`` until quiescent or ``max_steps``; returns steps taken."""
+        for k in range(max_steps):
+            self.step(graph)
+            if self.quiescent(graph):
+                return k + 1
+        return max_steps
+
+    # ------------------------------------------------------------------ per-agent handlers
+    def _view(self, i: int) -> AgentView:
+        return AgentView(i, self.grad[i], self.in_state[i], self.out_state[i],
+                         self.in_count[i], self.out_count[i], bool(self._in_struct[i]))
+
+    def _send(self, now: int, kind: str, src: int, dst: int, port: int, rid: int, value=0):
+        self.medium.send(now, Message(kind, src, dst, port, rid, int(value)))
+
+    def _handshake(self, i: int, now: int, msgs: list[Message], nbrs: np.ndarray) -> None:
+        """Agent i's link protocol for one step: reads only its view, inbox and neighbours."""
+        me = self.agent(i)
+        v = self._view(i)
+        committed = False
+        for m in msgs:
+            if m.kind not in _RESOLUTIONS:
+                continue
+            pend = me.pending
+            match = (pend is not None and pend.peer == m.src and pend.rid == m.rid)
+            if m.kind == ACCEPT:
+                if match and pend.role == RECRUITER:
+                    p = pend.port
+                    me.pending = None
+                    if (not committed and v.out_state[p] == OPEN
+                            and v.out_count[p] < self._cap_out[p]):
+                        me.out_links.append((m.src, p, m.rid))
+                        v.out_count[p] += 1
+                        if v.out_count[p] >= self._cap_out[p]:
+                            v.out_state[p] = BUSY
+                        committed = True
+                        self._send(now, CONFIRM, i, m.src, p, m.rid, v.grad[p])
+                    else:
+                        self._send(now, ABORT, i, m.src, p, m.rid)
+                elif any(c == m.src and r == m.rid for c, _, r in me.out_links):
+                    port = next(pp for c, pp, r in me.out_links if c == m.src and r == m.rid)
+                    self._send(now, CONFIRM, i, m.src, port, m.rid, v.grad[port])
+                else:
+                    self._send(now, ABORT, i, m.src, m.port, m.rid)
+            elif m.kind == REFUSE:
+                if match and pend.role == RECRUITER:
+                    me.pending = None
+                    me.refused_until[m.src] = now + self.refuse_memory
+            elif m.kind == CONFIRM:
+                if match and pend.role == ACCEPTOR:
+                    p = pend.port
+                    me.pending = None
+                    me.in_links.append((m.src, p, m.rid))
+                    v.in_count[p] += 1
+                    if v.in_count[p] >= self._cap_in[p]:
+                        v.in_state[p] = BUSY
+                    v.grad[p] = _child_grad(m.value)
+                    self._in_struct[i] = True
+                    committed = True
+                    self._new_links.append((m.src, i, p))
+                    self.events.append(
+                        f"link {self.genome.port_names[p]} {i}<-{m.src}")
+            elif m.kind == ABORT:
+                if match and pend.role == ACCEPTOR:
+                    me.pending = None
+        for m in msgs:
+            if m.kind != REQUEST:
+                continue
+            self.requests_received[i] = True
+            last = me.last_rid_from.get(m.src, 0)
+            pend = me.pending
+            if m.rid < last:
+                continue  # stale copy of an old request
+            if m.rid == last:  # repeated request: repeat the answer
+                accepted = (pend is not None and pend.role == ACCEPTOR and pend.peer == m.src
+                            and pend.rid == m.rid) or any(
+                    par == m.src and r == m.rid for par, _, r in me.in_links)
+                self._send(now, ACCEPT if accepted else REFUSE, i, m.src, m.port, m.rid)
+                continue
+            me.last_rid_from[m.src] = m.rid
+            p = m.port
+            if (committed or pend is not None or v.in_state[p] != OPEN
+                    or v.in_count[p] >= self._cap_in[p]):
+                self._send(now, REFUSE, i, m.src, p, m.rid)
+            else:
+                me.pending = Pending(ACCEPTOR, m.src, p, m.rid, now, now)
+                self._send(now, ACCEPT, i, m.src, p, m.rid)
+        pend = me.pending
+        if pend is not None and pend.since < now:
+            if pend.role == RECRUITER:
+                if now - pend.since >= self.timeout:
+                    me.pending = None
+                    me.refused_until[pend.peer] = now + self.refuse_memory
+                    self._send(now, ABORT, i, pend.peer, pend.port, pend.rid)
+                elif now - pend.last_tx >= self.retry:
+                    pend.last_tx = now
+                    self._send(now, REQUEST, i, pend.peer, pend.port, pend.rid,
+                               v.grad[pend.port])
+            elif now - pend.last_tx >= self.retry:
+                pend.last_tx = now
+                self._send(now, ACCEPT, i, pend.peer, pend.port, pend.rid)
+        if me.pending is None and not committed and v.in_structure:
+            self._recruit(i, now, me, v, nbrs)
+
+    def _recruit(self, i: int, now: int, me: AgentLinks, v: AgentView, nbrs: np.ndarray):
+        """Ask one neighbour, round-robin, on the first open out-port (ports rotate)."""
+        n_ports = len(v.out_state)
+        for k in range(n_ports):
+            p = (me.port_rr + k) % n_ports
+            if v.out_state[p] != OPEN or v.out_count[p] >= self._cap_out[p]:
+                continue
+            last = me.rr_last.get(p, -1)
+            start = int(np.searchsorted(nbrs, last, side="right"))
+            order = np.concatenate([nbrs[start:], nbrs[:start]]) if start else nbrs
+            for cand in order:
+                cand = int(cand)
+                if me.refused_until.get(cand, -1) > now or me.linked_with(cand):
+                    continue
+                rid = me.next_rid
+                me.next_rid += 1
+                me.pending = Pending(RECRUITER, cand, p, rid, now, now)
+                me.rr_last[p] = cand
+                me.port_rr = (p + 1) % n_ports
+                self._send(now, REQUEST, i, cand, p, rid, v.grad[p])
+                return
+        # forget refusals that have expired (bounded memory)
+        if me.refused_until:
+            me.refused_until = {k: t for k, t in me.refused_until.items() if t > now}
+
+    def _gradients(self, i: int, now: int, msgs: list[Message]) -> None:
+        """Agent i: take its parents' gradients (+1), then send its own to its children."""
+        me = self.agent(i)
+        for m in msgs:
+            if any(par == m.src and port == m.port for par, port, _ in me.in_links):
+                self.grad[i, m.port] = _child_grad(m.value)
+        for child, port, _ in me.out_links:
+            self._send(now, GRAD, i, child, port, 0, self.grad[i, port])
+
+    def _log_changes(self, before) -> None:
+        g0, i0, o0 = before
+        names = self.genome.port_names
+        for arr0, arr, suffix in ((i0, self.in_state, "_in"), (o0, self.out_state, "_out")):
+            for a, p in zip(*np.nonzero(arr0 != arr), strict=True):
+                self.events.append(f"port {a} {names[p]}{suffix} {STATE_NAMES[arr0[a, p]]}->"
+                                   f"{STATE_NAMES[arr[a, p]]}")
+        for a, p in zip(*np.nonzero(g0 != self.grad), strict=True):
+            self.events.append(f"grad {a} {gradient_name(names[p])} {g0[a, p]}->"
+                               f"{self.grad[a, p]}")
+
+
+def _child_grad(parent_value: int) -> int:
+    """A child's gradient from its parent's: +1, undefined stays undefined."""
+    return int(parent_value) + 1 if parent_value >= 0 else UNDEFINED
+
+
+__all__ = ["Growth", "StepReport", "AgentLinks", "Pending", "OPEN", "BUSY", "CLOSED"]

@@ -1,0 +1,180 @@
+"""Neighbourhood graphs ("connections"): pruned Delaunay triangulations and complete graphs.
+
+A :class:`Graph` over N agents stores its undirected edges twice:
+
+* ``edges``: ``(E, 2)`` int32, one row ``(i, j)`` with ``i < j`` per edge, rows sorted
+  lexicographically, no duplicates;
+* CSR adjacency ``indptr`` ``(N + 1,)`` and ``indices`` ``(2E,)``: the neighbours of ``i`` are
+  ``indices[indptr[i]:indptr[i + 1]]``, sorted ascending.
+
+Coincident points (distance 0) are handled by de-duplication: the Delaunay triangulation is
+built over the distinct positions; every copy of a position gets the Delaunay neighbours of
+its first copy, and the copies of one position are chained to each other (distance-0 edges,
+which are never pruned). Collinear inputs (and N <= 2) connect consecutive points along the
+line. Everything is O(N log N).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import Delaunay, QhullError
+
+
+class Graph:
+    """Undirected graph over ``n`` agents (see the module docstring for the arrays)."""
+
+    def __init__(self, n: int, edges: np.ndarray):
+        self.n = int(n)
+        e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        if len(e):
+            e = np.sort(e, axis=1)
+            e = e[e[:, 0] != e[:, 1]]
+            e = np.unique(e, axis=0)
+            if len(e) and (e.min() < 0 or e.max() >= self.n):
+                raise ValueError("edge endpoint out of range")
+        self.edges = e.astype(np.int32).reshape(-1, 2)
+        src = np.concatenate([self.edges[:, 0], self.edges[:, 1]])
+        dst = np.concatenate([self.edges[:, 1], self.edges[:, 0]])
+        order = np.lexsort((dst, src))
+        self.indices = dst[order].astype(np.int32)
+        counts = np.bincount(src, minlength=self.n) if len(src) else np.zeros(self.n, int)
+        self.indptr = np.zeros(self.n + 1, dtype=np.int64)
+        np.cumsum(counts, out=self.indptr[1:])
+
+    def neighbours(self, i: int) -> np.ndarray:
+        """Sorted neighbours of agent ``i``, shape ``(deg_i,)`` int32."""
+        return self.indices[self.indptr[i]:self.indptr[i + 1]]
+
+    def has_edge(self, i: int, j: int) -> bool:
+        row = self.neighbours(i)
+        k = int(np.searchsorted(row, j))
+        return k < len(row) and int(row[k]) == j
+
+    def degree(self) -> np.ndarray:
+        """``(N,)`` number of neighbours of every agent."""
+        return np.diff(self.indptr)
+
+    def any_pair(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Whether some edge joins an agent with ``a[j]`` to another with ``b[i]``.
+
+        ``a``, ``b``: ``(N, P)`` bool; true when for some column p an edge (i, j) in either
+        direction has ``a[j, p] and b[i, p]``.
+        """
+        if not len(self.edges):
+            return False
+        u, v = self.edges[:, 0], self.edges[:, 1]
+        return bool(np.any(a[u] & b[v]) or np.any(a[v] & b[u]))
+
+    def __repr__(self) -> str:
+        return f"Graph(n={self.n}, edges={len(self.edges)})"
+
+
+class CompleteGraph(Graph):
+    """Every agent connected to every other, without storing the N(N-1)/2 edges.
+
+    ``edges``, ``indptr`` and ``indices`` are built on first access (O(N^2) memory);
+    :meth:`neighbours`, :meth:`has_edge` and :meth:`any_pair` are O(N) or O(1).
+    """
+
+    def __init__(self, n: int):  # noqa: D107 - no super().__init__: lazy arrays
+        self.n = int(n)
+        self._full: Graph | None = None
+        self._all = np.arange(self.n, dtype=np.int32)
+
+    def _materialise(self) -> Graph:
+        if self._full is None:
+            iu = np.triu_indices(self.n, k=1)
+            self._full = Graph(self.n, np.stack(iu, axis=1))
+        return self._full
+
+    edges = property(lambda self: self._materialise().edges)
+    indptr = property(lambda self: self._materialise().indptr)
+    indices = property(lambda self: self._materialise().indices)
+
+    def neighbours(self, i: int) -> np.ndarray:
+        return np.delete(self._all, i)
+
+    def has_edge(self, i: int, j: int) -> bool:
+        return i != j and 0 <= i < self.n and 0 <= j < self.n
+
+    def degree(self) -> np.ndarray:
+        return np.full(self.n, max(self.n - 1, 0), dtype=np.int64)
+
+    def any_pair(self, a: np.ndarray, b: np.ndarray) -> bool:
+        ca, cb = a.sum(axis=0), b.sum(axis=0)
+        both = (a & b).sum(axis=0)
+        # a pair of distinct agents exists unless the only candidate on each side is the same
+        return bool(np.any((ca > 0) & (cb > 0) & ~((ca == 1) & (cb == 1) & (both == 1))))
+
+    def __repr__(self) -> str:
+        return f"CompleteGraph(n={self.n})"
+
+
+def complete_graph(n: int) -> Graph:
+    """The complete graph over ``n`` agents (lazy, see :class:`CompleteGraph`)."""
+    return CompleteGraph(n)
+
+
+def _line_edges(pts: np.ndarray) -> np.ndarray:
+    """Edges between consecutive points along their main direction; pts ``(M, 2)``."""
+    m = len(pts)
+    if m < 2:
+        return np.zeros((0, 2), dtype=np.int64)
+    centred = pts - pts.mean(axis=0)
+    # principal direction without an SVD of an (M, 2) matrix: eigenvector of the 2x2 scatter
+    _, vecs = np.linalg.eigh(centred.T @ centred)
+    proj = centred @ vecs[:, -1]
+    order = np.lexsort((pts[:, 1], pts[:, 0], proj))
+    return np.stack([order[:-1], order[1:]], axis=1)
+
+
+def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
+    """Delaunay triangulation of ``points`` without the edges longer than ``cutoff``.
+
+    Args:
+        points: ``(N, 2)`` float positions.
+        cutoff: the maximum connection length ``D`` (edges with length ``<= cutoff`` stay).
+
+    Returns:
+        The :class:`Graph` of connections. N = 0, 1, 2, collinear and coincident points are
+        handled (module docstring).
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    n = len(pts)
+    if n < 2:
+        return Graph(n, np.zeros((0, 2), dtype=np.int64))
+    uniq, first, inverse = np.unique(pts, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    m = len(uniq)
+    if m >= 3:
+        try:
+            tri = Delaunay(uniq)
+            s = tri.simplices
+            e = np.concatenate([s[:, [0, 1]], s[:, [1, 2]], s[:, [0, 2]]])
+        except QhullError:
+            e = _line_edges(uniq)
+    else:
+        e = _line_edges(uniq)
+    if len(e):
+        e = np.unique(np.sort(e, axis=1), axis=0)
+        length = np.linalg.norm(uniq[e[:, 0]] - uniq[e[:, 1]], axis=1)
+        e = e[length <= cutoff]
+    if m == n:
+        # unique() sorted the points; map back to the caller's indices
+        return Graph(n, first[e] if len(e) else e)
+    # coincident points: every copy gets the edges of the position, copies are chained
+    rep_edges = first[e] if len(e) else np.zeros((0, 2), dtype=np.int64)
+    order = np.lexsort((np.arange(n), inverse))
+    grp = inverse[order]
+    same = grp[1:] == grp[:-1]
+    chain = np.stack([order[:-1][same], order[1:][same]], axis=1)
+    parts = [rep_edges, chain]
+    if len(rep_edges):
+        copies = order[first[grp] != order]  # agents that are not the first copy
+        # for each non-first copy c of position u, copy every edge (first[u], w) -> (c, w)
+        g0 = Graph(n, rep_edges)
+        for c in copies:
+            nb = g0.neighbours(int(first[inverse[c]]))
+            if len(nb):
+                parts.append(np.stack([np.full(len(nb), c), nb], axis=1))
+    return Graph(n, np.concatenate(parts))

@@ -1,0 +1,31 @@
+"""Port and robot state codes shared by the whole growth core.
+
+Every agent has, for each port type ``T`` of the genome (``X``, ``Y``, ...), one input port
+``T_in`` and one output port ``T_out``. Port states are stored as ``int8`` codes in arrays of
+shape ``(N, P)`` (N agents, P port types, in the genome's port order).
+"""
+
+from __future__ import annotations
+
+#: Port state codes.
+OPEN, BUSY, CLOSED = 0, 1, 2
+#: Names of the port state codes, indexable by code.
+STATE_NAMES: tuple[str, ...] = ("open", "busy", "closed")
+STATE_CODES: dict[str, int] = {name: code for code, name in enumerate(STATE_NAMES)}
+
+#: Robot (agent colour) state codes, as in the paper's figures.
+ACCEPTING, RECRUITING, INTEGRATED = 0, 1, 2
+ROBOT_STATE_NAMES: tuple[str, ...] = ("accepting", "recruiting", "integrated")
+
+#: Value of an undefined gradient.
+UNDEFINED = -1
+
+
+def gradient_name(port_type: str) -> str:
+    """Name of the gradient of a port type in genome expressions: ``X`` -> ``x_g``."""
+    return f"{port_type.lower()}_g"
+
+
+def port_names(port_type: str) -> tuple[str, str]:
+    """The input and output port names of a port type: ``X`` -> ``("X_in", "X_out")``."""
+    return f"{port_type}_in", f"{port_type}_out"
