@@ -1,0 +1,137 @@
+"""A culled, analytic ray cast for the robots' horizontal IR rays.
+
+MuJoCo's rangefinder (like ``mj_ray``) tests every geom in the scene: 1000 robots x 8 rays
+cost ~380 ms per call. Here the rays are horizontal, so each robot's shell is a circle and
+each wall or box obstacle an axis-aligned rectangle in 2D; robot-robot candidates come from a
+``scipy.spatial.cKDTree`` over the robot centres (pairs closer than rim + range + radius),
+walls and obstacles (a handful) are tested against every ray. The result is the same reading
+as MuJoCo's rangefinder with ``cutoff = ir_range`` (nearest non-negative hit distance along
+the ray, clipped to ``ir_range``; nothing seen = ``ir_range``), to ~1e-12 m for planar robots
+(tests/world/test_raycast.py checks 1e-6 on random scenes). For wheeled robots the rays are
+projected onto the floor plane, which ignores their small pitch and roll.
+
+``cast_reference`` is the per-ray reference path (plain loops); the vectorised ``cast``
+is tested against it and against the rangefinder.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+def _ray_circle(o, d, c, r):
+    """Distance along unit rays (o, d) to circles (c, r): smallest root >= 0, or inf.
+
+    Matches MuJoCo's ray-vs-cylinder side test: from inside a circle it returns the exit."""
+    f = o - c
+    b = np.einsum("...i,...i->...", f, d)
+    cc = np.einsum("...i,...i->...", f, f) - r * r
+    disc = b * b - cc
+    with np.errstate(invalid="ignore"):
+        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+    t0 = -b - sq
+    t1 = -b + sq
+    t = np.where(t0 >= 0, t0, np.where(t1 >= 0, t1, np.inf))
+    return np.where(np.isnan(t), np.inf, t)
+
+
+def _ray_rect(o, d, lo, hi):
+    """Distance along unit rays (o, d) to axis-aligned rectangles [lo, hi]: smallest >= 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / d
+        ta = (lo - o) * inv
+        tb = (hi - o) * inv
+    tmin = np.minimum(ta, tb)
+    tmax = np.maximum(ta, tb)
+    # A ray parallel to a slab: inside it -> (-inf, inf), outside -> no hit.
+    par = d == 0
+    inside = (o >= lo) & (o <= hi)
+    tmin = np.where(par, np.where(inside, -np.inf, np.inf), tmin)
+    tmax = np.where(par, np.where(inside, np.inf, -np.inf), tmax)
+    t_enter = np.max(tmin, axis=-1)
+    t_exit = np.min(tmax, axis=-1)
+    hit = t_enter <= t_exit
+    t = np.where(t_enter >= 0, t_enter, np.where(t_exit >= 0, t_exit, np.inf))
+    return np.where(hit, t, np.inf)
+
+
+def cast(
+    origins: np.ndarray,
+    dirs: np.ndarray,
+    centres: np.ndarray,
+    radius: float,
+    max_range: float,
+    rects: np.ndarray | None = None,
+    circles: np.ndarray | None = None,
+    reach: float | None = None,
+) -> np.ndarray:
+    """IR readings of N robots with S rays each.
+
+    Args:
+        origins: (N, S, 2) ray origins (x, y), world frame.
+        dirs: (N, S, 2) ray directions (need not be unit; normalised here).
+        centres: (N, 2) robot centres; robot i's own circle is never tested by its rays.
+        radius: robot shell radius (m).
+        max_range: IR range: readings are clipped to it, nothing seen reads it.
+        rects: (B, 4) static axis-aligned rectangles (xmin, ymin, xmax, ymax) (walls, boxes).
+        circles: (C, 3) static circles (x, y, r) (cylinder obstacles).
+        reach: max distance from a robot's centre to its rays' origins (default ``radius``).
+
+    Returns:
+        (N, S) distances in [0, max_range].
+    """
+    origins = np.asarray(origins, dtype=float)
+    n, s = origins.shape[:2]
+    d = np.asarray(dirs, dtype=float)
+    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    out = np.full((n, s), np.inf)
+    if n == 0:
+        return out.reshape(0, s)
+    reach = radius if reach is None else reach
+    if rects is not None and len(rects):
+        rects = np.asarray(rects, dtype=float)
+        t = _ray_rect(origins[:, :, None, :], d[:, :, None, :], rects[:, :2], rects[:, 2:])
+        out = np.minimum(out, t.min(axis=-1))
+    if circles is not None and len(circles):
+        circles = np.asarray(circles, dtype=float)
+        t = _ray_circle(origins[:, :, None, :], d[:, :, None, :], circles[:, :2], circles[:, 2])
+        out = np.minimum(out, t.min(axis=-1))
+    if n > 1:
+        pairs = cKDTree(centres).query_pairs(reach + max_range + radius, output_type="ndarray")
+        if len(pairs):
+            src = np.concatenate([pairs[:, 0], pairs[:, 1]])
+            dst = np.concatenate([pairs[:, 1], pairs[:, 0]])
+            t = _ray_circle(origins[src], d[src], centres[dst][:, None, :], radius)  # (P, S)
+            flat = out.reshape(-1)
+            idx = (src[:, None] * s + np.arange(s)).reshape(-1)
+            np.minimum.at(flat, idx, t.reshape(-1))
+    return np.minimum(out, max_range)
+
+
+def cast_reference(origins, dirs, centres, radius, max_range, rects=None, circles=None):
+    """Same as :func:`cast`, one ray and one target at a time (no culling)."""
+    origins = np.asarray(origins, dtype=float)
+    n, s = origins.shape[:2]
+    out = np.full((n, s), float(max_range))
+    targets = []
+    for r in rects if rects is not None else ():
+        targets.append(("rect", -1, np.asarray(r, dtype=float)))
+    for c in circles if circles is not None else ():
+        targets.append(("circle", -1, np.asarray(c, dtype=float)))
+    for j in range(len(centres)):
+        targets.append(("circle", j, np.array([centres[j][0], centres[j][1], radius])))
+    for i in range(n):
+        for k in range(s):
+            o = origins[i, k]
+            dv = np.asarray(dirs[i, k], dtype=float)
+            dv = dv / np.linalg.norm(dv)
+            for kind, owner, g in targets:
+                if owner == i:
+                    continue
+                if kind == "rect":
+                    t = float(_ray_rect(o, dv, g[:2], g[2:]))
+                else:
+                    t = float(_ray_circle(o, dv, g[:2], g[2]))
+                out[i, k] = min(out[i, k], t)
+    return out

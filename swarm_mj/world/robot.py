@@ -1,0 +1,174 @@
+"""The PsiSwarm-like robot: its dimensions, and how one copy is added to an ``MjSpec``.
+
+The robot is built in code (one ``add_body`` per robot is ~100x faster than ``MjSpec.attach``
+of a template, which took 12 s for 1000 robots). ``models/psiswarm/robot_planar.xml`` and
+``robot_wheeled.xml`` are the same robot written as MJCF, for viewing and for reading; a test
+(tests/world/test_models.py) keeps them and this module in agreement.
+
+Body frame: origin on the floor under the disc centre, +x forward, z up.
+
+=============  ====================================================================
+shell          cylinder, radius 0.054 m (diameter 0.108 m), z = 0.005 .. 0.040 m
+wheels         radius 0.015 m, axle track 0.090 m (centres at y = +-0.045, z = 0.015):
+               inside the shell's footprint, so a horizontal ray at IR height hits the
+               shell of another robot before anything else
+IR sensors     8 rangefinder sites on the rim (r = 0.054, z = 0.035), pointing outward at
+               +18, +54, +90, +144, -144, -90, -54, -18 degrees (ir0..ir7,
+               counter-clockwise from front-left): a quasi-regular ring, denser at the front
+top speed      0.2 m/s = max wheel speed 13.333 rad/s x wheel radius 0.015 m
+mass           0.25 kg chassis (+ 2 x 0.01 kg wheels, 2 x 0.002 kg casters when wheeled)
+=============  ====================================================================
+
+A rangefinder skips only its own body's geoms, so the sites sit exactly on the rim: the own
+shell is skipped and the own wheels (child bodies) lie behind the ray's origin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+ROBOT_RADIUS = 0.054
+SHELL_Z = (0.005, 0.040)
+WHEEL_RADIUS = 0.015
+WHEEL_HALF_WIDTH = 0.004
+AXLE_TRACK = 0.090
+TOP_SPEED = 0.2
+MAX_WHEEL_SPEED = TOP_SPEED / WHEEL_RADIUS
+IR_HEIGHT = 0.035  # above the wheels (top at 0.030), below the shell top (0.040)
+IR_ANGLES_DEG = (18.0, 54.0, 90.0, 144.0, -144.0, -90.0, -54.0, -18.0)
+IR_ANGLES = np.radians(np.array(IR_ANGLES_DEG))
+N_IR = len(IR_ANGLES_DEG)
+MASS = 0.25
+INERTIA = (0.000205, 0.000205, 0.000365)  # ~ uniform disc, m r^2 / 2 about z
+CASTER_RADIUS = 0.005
+CASTER_X = 0.04
+
+#: Velocity-actuator gains. Planar: N/(m/s) on the slides, N m/(rad/s) on yaw.
+#: Wheeled: N m/(rad/s) on each wheel hinge.
+KV_PLANAR_XY = 25.0
+KV_PLANAR_YAW = 0.04
+KV_WHEEL = 0.02
+
+#: Collision bits: contype/conaffinity 1 = floor contacts, 2 = robot/wall/obstacle contacts.
+FLOOR_BIT = 1
+BODY_BIT = 2
+
+_SHELL_RGBA = (0.15, 0.15, 0.18, 1.0)
+_BLACK = (0.05, 0.05, 0.05, 1.0)
+
+
+def _quat_z(yaw: float) -> list[float]:
+    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+
+
+def _quat_zaxis(direction) -> list[float]:
+    """Unit quaternion whose frame's z axis points along the unit vector ``direction``."""
+    z = np.array([0.0, 0.0, 1.0])
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    axis = np.cross(z, d)
+    s = np.linalg.norm(axis)
+    c = float(z @ d)
+    if s < 1e-12:
+        return [1.0, 0.0, 0.0, 0.0] if c > 0 else [0.0, 1.0, 0.0, 0.0]
+    angle = math.atan2(s, c)
+    axis = axis / s
+    return [math.cos(angle / 2), *(math.sin(angle / 2) * axis)]
+
+
+def _visual(body, name, **kw):
+    return body.add_geom(name=name, contype=0, conaffinity=0, group=1, mass=0, **kw)
+
+
+def add_robot(
+    spec: mujoco.MjSpec,
+    index: int,
+    x: float,
+    y: float,
+    yaw: float,
+    fidelity: str,
+    ir_range: float,
+) -> None:
+    """Add robot ``index`` (names prefixed ``r<index>_``) to ``spec`` at pose (x, y, yaw).
+
+    planar: the body carries slide x, slide y (world axes) and hinge yaw joints whose ``ref``
+    is the placement, so ``qpos`` of the three joints is the absolute pose (x, y, yaw); three
+    joint velocity actuators ``vx``, ``vy``, ``wz`` take world-frame targets.
+    wheeled: a free body at the placement with two hinge wheels ``left``/``right`` and
+    velocity actuators on them (ctrl = wheel angular speed, rad/s).
+    """
+    p = f"r{index}_"
+    R = ROBOT_RADIUS
+    body = spec.worldbody.add_body(name=p + "robot", pos=[x, y, 0.0], quat=_quat_z(yaw))
+    body.explicitinertial = True
+    body.mass = MASS
+    body.ipos = [0.0, 0.0, 0.02]
+    body.inertia = list(INERTIA)
+    if fidelity == "planar":
+        c, s = math.cos(yaw), math.sin(yaw)
+        # Joint axes are in the body frame (rotated by yaw): choose them so they are world x, y.
+        body.add_joint(name=p + "x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[c, -s, 0], ref=x)
+        body.add_joint(name=p + "y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[s, c, 0], ref=y)
+        body.add_joint(name=p + "yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], ref=yaw)
+    else:
+        body.add_freejoint(name=p + "root")
+    hz = (SHELL_Z[1] - SHELL_Z[0]) / 2
+    body.add_geom(
+        name=p + "shell",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[R, hz, 0],
+        pos=[0, 0, SHELL_Z[0] + hz],
+        contype=BODY_BIT,
+        conaffinity=BODY_BIT,
+        condim=3,
+        friction=[0.5, 0.005, 0.0001],
+        mass=0,
+        rgba=_SHELL_RGBA,
+    )
+    _visual(body, p + "top", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.05, 0.001, 0],
+            pos=[0, 0, SHELL_Z[1] + 0.001], rgba=[0.9, 0.9, 0.9, 1])
+    _visual(body, p + "heading", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.004, 0.0015],
+            pos=[0.03, 0, SHELL_Z[1] + 0.002], rgba=[0.9, 0.2, 0.1, 1])
+    for k, a in enumerate(IR_ANGLES):
+        d = [math.cos(a), math.sin(a), 0.0]
+        body.add_site(name=f"{p}ir{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.003, 0, 0],
+                      pos=[R * d[0], R * d[1], IR_HEIGHT], quat=_quat_zaxis(d),
+                      rgba=[1, 0.2, 0.2, 1], group=4)
+        sensor = spec.add_sensor(name=f"{p}ir{k}", type=mujoco.mjtSensor.mjSENS_RANGEFINDER,
+                                 objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{p}ir{k}",
+                                 cutoff=ir_range)
+        sensor.intprm[0] = 1  # data="dist"; compile fails without it
+    wheel_quat = _quat_zaxis([0, 1, 0])
+    if fidelity == "planar":
+        for side, sy in (("left", 1), ("right", -1)):
+            _visual(body, f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                    size=[WHEEL_RADIUS, WHEEL_HALF_WIDTH, 0], pos=[0, sy * AXLE_TRACK / 2,
+                    WHEEL_RADIUS], quat=wheel_quat, rgba=_BLACK)
+        for name, joint, kv in (("vx", "x", KV_PLANAR_XY), ("vy", "y", KV_PLANAR_XY),
+                                ("wz", "yaw", KV_PLANAR_YAW)):
+            act = spec.add_actuator(name=p + name, target=p + joint,
+                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            act.set_to_velocity(kv=kv)
+        return
+    for cx, name in ((CASTER_X, "caster_front"), (-CASTER_X, "caster_back")):
+        body.add_geom(name=p + name, type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                      size=[CASTER_RADIUS, 0, 0], pos=[cx, 0, CASTER_RADIUS],
+                      contype=FLOOR_BIT, conaffinity=FLOOR_BIT, condim=1, priority=1,
+                      friction=[0, 0, 0], mass=0.002, rgba=_BLACK)
+    for side, sy in (("left", 1), ("right", -1)):
+        wheel = body.add_body(name=f"{p}{side}_wheel", pos=[0, sy * AXLE_TRACK / 2,
+                              WHEEL_RADIUS], quat=wheel_quat)
+        wheel.add_joint(name=p + side, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
+                        armature=1e-5)
+        wheel.add_geom(name=f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+                       size=[WHEEL_RADIUS, WHEEL_RADIUS, WHEEL_HALF_WIDTH],
+                       contype=FLOOR_BIT, conaffinity=FLOOR_BIT, condim=3,
+                       friction=[1.0, 0.005, 0.0001], mass=0.01, rgba=_BLACK)
+        act = spec.add_actuator(name=p + side, target=p + side,
+                                trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_velocity(kv=KV_WHEEL)
+        act.ctrllimited = 1
+        act.ctrlrange = [-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED]
