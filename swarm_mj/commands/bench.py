@@ -1,0 +1,130 @@
+"""``swarm-mj bench``: performance figures of the simulator.
+
+Each figure comes from one function in :data:`BENCHMARKS`, ``f(args) -> list[str]`` (lines to
+print); add a function to add a figure. ``--only NAME`` runs one of them.
+
+Scenes: ``N`` robots in a square arena of side ``0.2 sqrt(N)`` m (23 % of the floor covered),
+each driven with its own constant random wheel speeds, so robots collide with each other and
+with the walls.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import time
+
+
+def _world(n: int, fidelity: str, ir_mode: str = "fast", seed: int = 0):
+    import numpy as np
+
+    from swarm_mj.seeding import trial_rngs
+    from swarm_mj.world import World, WorldConfig
+
+    side = max(0.2 * math.sqrt(n), 0.3)
+    cfg = WorldConfig(n_robots=n, fidelity=fidelity, arena_size=(side, side), ir_mode=ir_mode)
+    rngs = trial_rngs(seed)
+    world = World(cfg, rngs["placement"])
+    speeds = rngs["controller"].uniform(-1, 1, size=(n, 2)) * world.max_wheel_speed
+    return world, np.asarray(speeds)
+
+
+def bench_physics(args: argparse.Namespace) -> list[str]:
+    """Bare physics: physics steps/s, control periods/s, robot-seconds per wall second."""
+    lines = ["bare physics (World.step, no IR, no controller):",
+             f"  {'fidelity':8} {'N':>5} {'build s':>8} {'dt s':>6} {'steps/s':>9} "
+             f"{'periods/s':>9} {'robot-s/s':>10}"]
+    for fidelity in args.fidelity:
+        for n in args.robots:
+            t0 = time.perf_counter()
+            world, speeds = _world(n, fidelity)
+            build = time.perf_counter() - t0
+            world.step(speeds)  # warm-up
+            periods = max(1, int(round(args.seconds / world.cfg.control_period)))
+            t0 = time.perf_counter()
+            for _ in range(periods):
+                world.step(speeds)
+            wall = time.perf_counter() - t0
+            sim = periods * world.cfg.control_period
+            steps = periods * world.cfg.substeps
+            lines.append(f"  {fidelity:8} {n:5d} {build:8.2f} {world.cfg.dt:6.3f} "
+                         f"{steps / wall:9.0f} {periods / wall:9.1f} {n * sim / wall:10.0f}")
+    return lines
+
+
+def bench_ir(args: argparse.Namespace) -> list[str]:
+    """IR sensing cost per call: the culled ray cast vs MuJoCo's rangefinders."""
+    import numpy as np
+
+    lines = ["IR sensing, one call for all robots x 8 rays (ms):",
+             f"  {'fidelity':8} {'N':>5} {'fast':>8} {'mujoco':>8} {'max |diff| m':>13}"]
+    for fidelity in args.fidelity:
+        for n in args.robots:
+            world, speeds = _world(n, fidelity)
+            world.step(speeds)
+            reps = 5 if n >= 500 else 20
+
+            def timed(f, reps=reps):
+                f()
+                t0 = time.perf_counter()
+                for _ in range(reps):
+                    out = f()
+                return (time.perf_counter() - t0) / reps * 1e3, out
+
+            tf, a = timed(world.ir_ranges_fast)
+            tm, b = timed(world.ir_ranges_mujoco)
+            lines.append(f"  {fidelity:8} {n:5d} {tf:8.2f} {tm:8.2f} "
+                         f"{float(np.max(np.abs(a - b))):13.2e}")
+    return lines
+
+
+#: The benchmarks, in the order they print: (name, function).
+BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir)]
+
+
+def _int_list(text: str) -> list[int]:
+    from swarm_mj.errors import UserError
+
+    try:
+        out = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise UserError("--robots", "", repr(text), "comma-separated integers, e.g. 100,1000") \
+            from None
+    if any(v < 1 for v in out):
+        raise UserError("--robots", "", repr(text), "robot counts >= 1")
+    return out
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="print performance figures",
+                       description=__doc__.splitlines()[0])
+    p.add_argument("--robots", default="100,1000",
+                   help="comma-separated robot counts (default 100,1000)")
+    p.add_argument("--fidelity", choices=("planar", "wheeled", "both"), default="both",
+                   help="robot model (default both)")
+    p.add_argument("--seconds", type=float, default=2.0,
+                   help="simulated seconds per physics figure (default 2)")
+    p.add_argument("--only", choices=[name for name, _ in BENCHMARKS],
+                   help="run one benchmark only")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    import mujoco
+
+    from swarm_mj.errors import UserError
+
+    if not args.seconds > 0:
+        raise UserError("--seconds", "", repr(args.seconds), "a number > 0")
+    args.robots = _int_list(args.robots) if isinstance(args.robots, str) else args.robots
+    if isinstance(args.fidelity, str):
+        args.fidelity = ["planar", "wheeled"] if args.fidelity == "both" else [args.fidelity]
+    print(f"swarm-mj bench: mujoco {mujoco.__version__}, {platform.machine()}, "
+          f"python {platform.python_version()}")
+    for name, func in BENCHMARKS:
+        if args.only and name != args.only:
+            continue
+        for line in func(args):
+            print(line, flush=True)
+    return 0
