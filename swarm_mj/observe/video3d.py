@@ -25,6 +25,19 @@ from swarm_mj.observe.headless import ensure_headless_gl
 CAMERA = "top"
 
 
+def software_gl(renderer) -> bool:
+    """Whether ``renderer``'s OpenGL is a software rasteriser (Mesa llvmpipe / softpipe)."""
+    try:
+        renderer._gl_context.make_current()
+        from OpenGL import GL
+
+        name = GL.glGetString(GL.GL_RENDERER) or b""
+    except Exception:  # unknown: assume hardware
+        return False
+    name = name.decode(errors="replace").lower()
+    return any(s in name for s in ("llvmpipe", "softpipe", "swrast", "software"))
+
+
 def _matte(g) -> None:
     """No highlights, a little self-light: the colour code stays readable under any lights."""
     g.specular = 0.0
@@ -43,6 +56,8 @@ class Video3DObserver:
             buffer (``visual.global.offwidth/offheight``) must be at least this big.
         marker_height: z (m) of the state discs and link capsules; default 3 robot radii.
         camera: the camera to render from.
+        shadows: render shadows and reflections; None (default) = only on a hardware GL
+            (software Mesa renders about twice as fast without them).
     """
 
     def __init__(
@@ -52,12 +67,14 @@ class Video3DObserver:
         size: tuple[int, int] = (640, 480),
         marker_height: float | None = None,
         camera: str = CAMERA,
+        shadows: bool | None = None,
     ):
         self.path = Path(path)
         self.fps = float(fps)
         self.width, self.height = even_size(size)
         self.marker_height = marker_height
         self.camera = camera
+        self.shadows = shadows
         self._clock = FrameClock(self.fps)
         self._renderer = None
         self._writer = None
@@ -87,6 +104,11 @@ class Video3DObserver:
                 "run scripts/install-render-deps.sh, or set MUJOCO_GL=egl|osmesa before "
                 "starting (and offwidth/offheight in the model >= the video size)"
             ) from err
+        if self.shadows is None:
+            self.shadows = not software_gl(self._renderer)
+        if not self.shadows:
+            for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
+                self._renderer.scene.flags[flag] = False
         self._writer = open_mp4(self.path, self.fps)
         self._eye = np.eye(3).ravel()
 

@@ -107,11 +107,15 @@ def make_frames(scene: SceneInfo, steps: int = 30, seed: int = 0) -> list[Frame]
     return frames
 
 
-def summary_of(frames: list[Frame]) -> dict:
+def summary_of(frames: list[Frame], port_names=("X", "Y")) -> dict:
+    """A metrics.json-like summary (links name their port type, as the run loop writes)."""
     last = frames[-1]
     return {
         "n_robots": len(last.poses),
-        "links": [{"parent": int(p), "child": int(c), "port": int(k)} for p, c, k in last.links],
+        "links": [
+            {"parent": int(p), "child": int(c), "port": port_names[int(k)]}
+            for p, c, k in last.links
+        ],
         "phenotype": "test",
         "completed": True,
     }

@@ -46,11 +46,12 @@ def recording(tmp_path_factory):
 
 
 def test_links_at_last_step_match_summary(recording):
-    path, _, frames = recording
+    path, scene, frames = recording
     row = last_row(path, "/world/links")
     assert row["step"] == frames[-1].step
     got = sorted(zip(row["parent"], row["child"], row["port"], strict=True))
-    want = sorted((d["parent"], d["child"], d["port"]) for d in summary_of(frames)["links"])
+    index = {name: k for k, name in enumerate(scene.port_names)}
+    want = sorted((d["parent"], d["child"], index[d["port"]]) for d in summary_of(frames)["links"])
     assert got == want and len(got) == 5
 
 

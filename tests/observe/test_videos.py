@@ -88,3 +88,16 @@ def test_video3d_needs_a_world(tmp_path, scene):
 
     with pytest.raises(RunError, match="world"):
         Video3DObserver(tmp_path / "x.mp4").start(scene)
+
+
+def test_video3d_software_gl_turns_shadows_off(tmp_path, renderable):
+    from swarm_mj.observe.video3d import Video3DObserver, software_gl
+
+    scene0 = make_scene(3)
+    scene = dataclasses.replace(scene0, world=TinyWorld(scene0))
+    obs = Video3DObserver(tmp_path / "s.mp4", size=(64, 64))
+    obs.start(scene)
+    try:
+        assert obs.shadows is (not software_gl(obs._renderer))
+    finally:
+        obs.close({})
