@@ -16,7 +16,7 @@
 -->
 <mujoco model="psiswarm_wheeled">
   <compiler angle="radian"/>
-  <option timestep="0.002" integrator="implicitfast"/>
+  <option timestep="0.004" integrator="implicitfast"/>
   <default>
     <default class="psiswarm">
       <geom contype="2" conaffinity="2" condim="3" friction="0.5 0.005 0.0001" rgba="0.15 0.15 0.18 1"/>

@@ -41,6 +41,7 @@ IR_HEIGHT = 0.035  # above the wheels (top at 0.030), below the shell top (0.040
 IR_ANGLES_DEG = (18.0, 54.0, 90.0, 144.0, -144.0, -90.0, -54.0, -18.0)
 IR_ANGLES = np.radians(np.array(IR_ANGLES_DEG))
 N_IR = len(IR_ANGLES_DEG)
+IR_RANGE_DEFAULT = 0.05  # m, the cutoff written in the templates
 MASS = 0.25
 INERTIA = (0.000205, 0.000205, 0.000365)  # ~ uniform disc, m r^2 / 2 about z
 CASTER_RADIUS = 0.005
