@@ -237,14 +237,16 @@ class Growth:
     def quiescent(self, graph: Graph) -> bool:
         """Nothing more can happen on ``graph``.
 
-        True when no handshake message is in flight, no handshake is pending, every
-        child's gradients agree with its parent's, the genome changes nothing any more, and
-        no connected pair (j in the structure with an open out-port p, i with an open
-        in-port p) exists.
+        True when no accepted handshake is unresolved (no agent pending as acceptor, no
+        ACCEPT or CONFIRM in flight), every child's gradients agree with its parent's, the
+        genome changes nothing any more, and no connected pair (j in the structure with an
+        open out-port p, i with an open in-port p) exists. Requests still being sent by a
+        recruiter whose neighbours all refuse do not count: they cannot change anything.
         """
-        if self.medium.in_flight_kinds() - {GRAD}:
+        if self.medium.in_flight_kinds() & {ACCEPT, CONFIRM}:
             return False
-        if any(rec.pending is not None for rec in self._agents.values()):
+        if any(rec.pending is not None and rec.pending.role == ACCEPTOR
+               for rec in self._agents.values()):
             return False
         for par, child, port in self.links():
             if self.grad[child, port] != _child_grad(int(self.grad[par, port])):
