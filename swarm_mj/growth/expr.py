@@ -85,8 +85,10 @@ def tokenize(text: str) -> list[Token]:
                 i += len(sym)
                 break
         else:
-            raise ExprError(f"character {c!r} at column {i + 1}", "an operator, a name or an "
-                            "integer", i + 1)
+            hint = {"=": "'==' (comparison) or ':=' (assignment)", ":": "':='",
+                    "!": "'!='", "&": "'and'", "|": "'or'", "/": "'//'"}.get(
+                c, "an operator, a name or an integer")
+            raise ExprError(f"character {c!r} at column {i + 1}", hint, i + 1)
     out.append(Token("end", "", n + 1))
     return out
 
