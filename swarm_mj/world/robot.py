@@ -80,6 +80,12 @@ def _quat_zaxis(direction) -> list[float]:
     return [math.cos(angle / 2), *(math.sin(angle / 2) * axis)]
 
 
+#: Site orientations (z axis outward, horizontal) and the wheel orientation (z axis = +y).
+_IR_DIRS = [[math.cos(a), math.sin(a), 0.0] for a in IR_ANGLES]
+_IR_QUATS = [_quat_zaxis(d) for d in _IR_DIRS]
+_WHEEL_QUAT = _quat_zaxis([0.0, 1.0, 0.0])
+
+
 def _visual(body, name, **kw):
     return body.add_geom(name=name, contype=0, conaffinity=0, group=1, mass=0, **kw)
 
@@ -133,16 +139,15 @@ def add_robot(
             pos=[0, 0, SHELL_Z[1] + 0.001], rgba=[0.9, 0.9, 0.9, 1])
     _visual(body, p + "heading", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.004, 0.0015],
             pos=[0.03, 0, SHELL_Z[1] + 0.002], rgba=[0.9, 0.2, 0.1, 1])
-    for k, a in enumerate(IR_ANGLES):
-        d = [math.cos(a), math.sin(a), 0.0]
+    for k, (d, quat) in enumerate(zip(_IR_DIRS, _IR_QUATS, strict=True)):
         body.add_site(name=f"{p}ir{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.003, 0, 0],
-                      pos=[R * d[0], R * d[1], IR_HEIGHT], quat=_quat_zaxis(d),
+                      pos=[R * d[0], R * d[1], IR_HEIGHT], quat=quat,
                       rgba=[1, 0.2, 0.2, 1], group=4)
         sensor = spec.add_sensor(name=f"{p}ir{k}", type=mujoco.mjtSensor.mjSENS_RANGEFINDER,
                                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{p}ir{k}",
                                  cutoff=ir_range)
         sensor.intprm[0] = 1  # data="dist"; compile fails without it
-    wheel_quat = _quat_zaxis([0, 1, 0])
+    wheel_quat = _WHEEL_QUAT
     if fidelity == "planar":
         for side, sy in (("left", 1), ("right", -1)):
             _visual(body, f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
