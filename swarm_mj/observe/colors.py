@@ -17,6 +17,13 @@ STATE_RGB[ACCEPTING] = (170, 170, 170)
 STATE_RGB[RECRUITING] = (60, 120, 230)
 STATE_RGB[INTEGRATED] = (120, 205, 120)
 
+#: The same code for lit 3D scenes (MuJoCo renders): darker and more saturated, so bright
+#: scene lights do not wash the fills out to white.
+STATE_RGB_LIT = np.zeros((3, 3), dtype=np.uint8)
+STATE_RGB_LIT[ACCEPTING] = (70, 70, 70)
+STATE_RGB_LIT[RECRUITING] = (10, 50, 220)
+STATE_RGB_LIT[INTEGRATED] = (20, 150, 20)
+
 #: Link colours per port index: X, Y, then further port types.
 PORT_RGB = np.array(
     [
@@ -47,15 +54,16 @@ def port_rgb(port_index: int) -> np.ndarray:
     return PORT_RGB[int(port_index) % len(PORT_RGB)]
 
 
-def state_rgb(states: np.ndarray) -> np.ndarray:
-    """(N, 3) uint8 fills for (N,) robot states; unknown values are drawn grey."""
+def state_rgb(states: np.ndarray, palette: np.ndarray = STATE_RGB) -> np.ndarray:
+    """(N, 3) uint8 fills for (N,) robot states; unknown values are drawn as accepting."""
     s = np.asarray(states, dtype=np.int64)
     s = np.where((s >= 0) & (s < len(STATE_NAMES)), s, ACCEPTING)
-    return STATE_RGB[s]
+    return palette[s]
 
 
 __all__ = [
     "STATE_RGB",
+    "STATE_RGB_LIT",
     "PORT_RGB",
     "CONNECTION_RGB",
     "OUTLINE_RGB",

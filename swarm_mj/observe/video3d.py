@@ -42,7 +42,7 @@ def _matte(g) -> None:
     """No highlights, a little self-light: the colour code stays readable under any lights."""
     g.specular = 0.0
     g.shininess = 0.0
-    g.emission = 0.3
+    g.emission = 0.0
     g.category = 4  # mjCAT_DECOR
 
 
@@ -118,7 +118,7 @@ class Video3DObserver:
         r = self.scene.robot_radius
         poses = np.asarray(frame.poses, dtype=np.float64).reshape(-1, 3)
         state_rgba = np.ones((len(poses), 4), dtype=np.float32)
-        state_rgba[:, :3] = colors.state_rgb(frame.robot_state) / 255.0
+        state_rgba[:, :3] = colors.state_rgb(frame.robot_state, colors.STATE_RGB_LIT) / 255.0
         z = self._z
         size = np.array([0.7 * r, 0.002, 0.0])
         for i in range(len(poses)):
