@@ -74,8 +74,9 @@ def _child_grad(v: int) -> int:
 def target_structure(genome: Genome, max_nodes: int = MAX_TARGET_NODES) -> TargetTree:
     """The target tree of ``genome`` (module docstring); raises :class:`UserError` when the
     genome grows more than ``max_nodes`` agents or an agent's rules never settle."""
+    key = (max_nodes, tuple(sorted(genome.params.items())))
     cached = getattr(genome, "_target_cache", None)
-    if cached is not None and cached[0] == max_nodes:
+    if cached is not None and cached[0] == key:
         return cached[1]
     p = genome.n_ports
     cap_in = np.asarray(genome.capacity_in)
@@ -140,7 +141,7 @@ def target_structure(genome: Genome, max_nodes: int = MAX_TARGET_NODES) -> Targe
     tree = TargetTree(np.asarray(parent, dtype=np.int64), np.asarray(port, dtype=np.int64),
                       np.asarray(grads, dtype=np.int32).reshape(-1, p), children,
                       genome.port_names)
-    genome._target_cache = (max_nodes, tree)  # type: ignore[attr-defined]
+    genome._target_cache = (key, tree)  # type: ignore[attr-defined]
     return tree
 
 

@@ -204,3 +204,31 @@ def test_bad_construction_is_refused():
         Medium(np.random.default_rng(0), loss=1.5)
     with pytest.raises(ValueError):
         Medium(np.random.default_rng(0), latency=(3, 1))
+
+
+@settings(max_examples=15, deadline=None)
+@given(n=st.integers(4, 30), seed=st.integers(0, 10**6), loss=st.sampled_from([0.0, 0.3]))
+def test_changing_graph_keeps_invariants(n, seed, loss):
+    """Connections appear and disappear every step (as in the mobile runs)."""
+    rng = np.random.default_rng(seed)
+    genome = load_genome("creature", {"xN": 5, "yN": 3})
+    target = target_structure(genome)
+    medium = Medium(rng, loss=loss, latency=(0, 2), duplicate=0.1)
+    gr = Growth(genome, n, medium)
+    pts = rng.uniform(0, np.sqrt(n), size=(n, 2))
+    for _ in range(200):
+        pts += rng.normal(0, 0.15, size=pts.shape)
+        graph = pruned_delaunay(pts, 1.5)
+        gr.step(graph)
+        assert gr.consistency_errors() == []
+        assert classify(genome, gr.links(), gr.grad, target=target) != "invalid"
+    medium.loss = 0.0
+    graph = pruned_delaunay(pts, 1.5)
+    for _ in range(2000):
+        gr.step(graph)
+        if gr.quiescent(graph):
+            break
+    # half-open handshakes whose peers are still connected have resolved
+    for i, p in gr.pending().items():
+        assert p.role == "recruiter" or not graph.has_edge(i, p.peer)
+    assert gr.consistency_errors() == []

@@ -151,7 +151,7 @@ def run_cli(*args):
                           capture_output=True, text=True, timeout=60)
 
 
-@pytest.mark.parametrize("args", [
+CLI_BAD_ARGS = [
     ["--genome", "BROKEN", "--agents", "5"],
     ["--genome", "chain", "--agents", "5", "--param", "xN7"],
     ["--genome", "chain", "--agents", "5", "--param", "yN=3"],
@@ -162,16 +162,36 @@ def run_cli(*args):
     ["--genome", "chain", "--agents", "5", "--cutoff", "-1"],
     ["--genome", "chain", "--agents", "5", "--seed", "-3"],
     ["--genome", "chain", "--agents", "5", "--latency", "3:1"],
-])
-def test_cli_errors_are_one_line_exit_2(tmp_path, args):
+    ["--genome", "nosuchpreset", "--agents", "5"],
+]
+
+
+def _fix(tmp_path, args):
     if args[1] == "BROKEN":
-        args = ["--genome", str(write(tmp_path, GOOD.replace("xN - 1", "zN - 1"))), *args[2:]]
-    res = run_cli(*args)
+        return ["--genome", str(write(tmp_path, GOOD.replace("xN - 1", "zN - 1"))), *args[2:]]
+    return args
+
+
+@pytest.mark.parametrize("args", CLI_BAD_ARGS)
+def test_cli_errors_are_one_line_exit_2(tmp_path, capsys, args):
+    from swarm_mj.cli import main
+
+    assert main(["grow", *_fix(tmp_path, args)]) == 2
+    cap = capsys.readouterr()
+    lines = cap.err.strip().splitlines()
+    assert len(lines) == 1, cap.err
+    assert lines[0].startswith("swarm-mj grow: error: ") and cap.out == ""
+
+
+@pytest.mark.parametrize("args", [CLI_BAD_ARGS[0], CLI_BAD_ARGS[1]])
+def test_cli_errors_in_a_subprocess(tmp_path, args):
+    res = run_cli(*_fix(tmp_path, args))
     assert res.returncode == 2, res
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1, res.stderr
     assert "Traceback" not in res.stderr and res.stdout == ""
     assert lines[0].startswith("swarm-mj grow: error: ")
+    assert ("zN" in lines[0]) or ("--param" in lines[0])
 
 
 EXPR_GENOME = """\
