@@ -62,3 +62,19 @@ def test_bad_shape():
     world = _world("planar")
     with pytest.raises(ValueError):
         world.step(np.zeros((2, 2)))
+
+
+@pytest.mark.parametrize("fidelity", ["planar", "wheeled"])
+def test_arc(fidelity):
+    """Unequal wheel speeds: a circle of radius v / omega, followed to within 2 % of the path."""
+    world = _world(fidelity)
+    wl, wr, T = 6.0, 10.0, 4.0
+    r, b = world.wheel_radius, world.axle_track
+    v, om = r * (wl + wr) / 2, r * (wr - wl) / b
+    x0, y0, th0 = world.poses[0]
+    while world.time < T - 1e-9:
+        world.step(np.array([[wl, wr]]))
+    th = th0 + om * T
+    expect = np.array([x0 + v / om * (np.sin(th) - np.sin(th0)),
+                       y0 - v / om * (np.cos(th) - np.cos(th0))])
+    assert np.hypot(*(world.poses[0, :2] - expect)) < 0.02 * v * T
