@@ -155,16 +155,26 @@ def run(args: argparse.Namespace) -> int:
             "gradients": {name: growth.grad[:, k].astype(np.int64).tolist()
                           for k, name in enumerate(names)},
         }
-        json.dump(out, sys.stdout, separators=(",", ":"))
-        sys.stdout.write("\n")
-        return 0
+        return _emit(json.dumps(out, separators=(",", ":")) + "\n")
     in_struct = int(growth.in_structure().sum())
     status = "complete" if complete else ("quiescent" if steps < max_steps else "step limit")
-    print(f"genome {genome.name} {genome.params} on {args.graph} graph of {n} agents, "
-          f"seed {seed}")
-    print(f"{status} after {steps} steps: phenotype {phenotype}, {len(links)} links, "
-          f"{in_struct}/{len(target)} agents of the target in the structure")
-    print(f"messages: {medium.messages_sent} sent, {medium.messages_dropped} dropped")
-    for p, c, k in links:
-        print(f"  {names[int(k)]} {int(c)}<-{int(p)}")
+    lines = [f"genome {genome.name} {genome.params} on {args.graph} graph of {n} agents, "
+             f"seed {seed}",
+             f"{status} after {steps} steps: phenotype {phenotype}, {len(links)} links, "
+             f"{in_struct}/{len(target)} agents of the target in the structure",
+             f"messages: {medium.messages_sent} sent, {medium.messages_dropped} dropped"]
+    lines += [f"  {names[int(k)]} {int(c)}<-{int(p)}" for p, c, k in links]
+    return _emit("\n".join(lines) + "\n")
+
+
+def _emit(text: str) -> int:
+    """Write ``text`` to stdout; a closed pipe (``| head``) is not an error."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
     return 0
