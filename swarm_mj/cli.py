@@ -20,6 +20,7 @@ COMMANDS = {
     "grow": "grow a genome's structure on a static neighbour graph (no physics)",
     "model": "write the generated MuJoCo model (MJCF) of an arena with N robots",
     "run": "run one experiment trial end to end",
+    "sweep": "run an experiment over many seeds: success counts and statistics",
     "bench": "print performance figures",
 }
 

@@ -84,11 +84,15 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "L_rep": Key("float", 0.324, low=0.0, doc="repulsion free length, m"),
         "gain": Key("float", 2.0, low=0.0, doc="G: commanded speed = G * k * extension, 1/s"),
         "speed_max": Key("float", 0.15, low=0.0, doc="commanded speed cap, m/s"),
-        "deadband": Key("float", 0.004, low=0.0, doc="commanded speeds below this stop, m/s"),
+        "deadband": Key("float", 0.01, low=0.0, doc="commanded speeds below this stop, m/s"),
         "turn_gain": Key("float", 3.0, low=0.0, doc="yaw rate per heading error, 1/s"),
         "search_speed": Key("float", 0.1, low=0.0, doc="speed of homing and following, m/s"),
         "follow_distance": Key("float", 0.02, low=0.0, doc="alpha: kept to the obstacle, m"),
         "wait_time": Key("float", 3.0, low=0.0, doc="alpha: stand still after a request, s"),
+        "call_drift": Key(
+            "float", 0.0, low=0.0,
+            doc="beta: free robots drift towards recruiters' calls at this speed, m/s (0 = off)",
+        ),
     },
     "stop": {
         "max_time": Key("float", 600.0, low=0.0, doc="time limit, simulated s"),

@@ -25,7 +25,8 @@ def check_seed(seed: object, source: str = "--seed") -> int:
 def trial_rngs(seed: int) -> dict[str, np.random.Generator]:
     """Independent PCG64 generators, one per name in :data:`STREAMS`, from one seed."""
     children = np.random.SeedSequence(check_seed(seed)).spawn(len(STREAMS))
-    return {name: np.random.Generator(np.random.PCG64(c)) for name, c in zip(STREAMS, children)}
+    pairs = zip(STREAMS, children, strict=True)
+    return {name: np.random.Generator(np.random.PCG64(c)) for name, c in pairs}
 
 
 def trial_seeds(base_seed: int, n_trials: int) -> list[int]:

@@ -23,6 +23,12 @@ under the springs). Modes: HOME (drive to the flock centre), FOLLOW (front IR sa
 something: turn left, then follow it clockwise keeping it at ``follow_distance`` on the
 right-side sensors; lost for ``lost_time``: HOME), WAIT (alpha: a link request arrived:
 stand still for ``wait_time`` s, then FOLLOW again).
+
+Call drift (beta, an addition to the paper, off when ``call_drift = 0``): robots with an
+open output port emit a "call" whose hop count is flooded over the connections like the
+flag; a free robot under the springs also drifts at ``call_drift`` m/s towards its
+connection with the lowest call hop count, if that is lower than its own. It brings free
+robots to a recruiter that has none among its connections.
 """
 
 from __future__ import annotations
@@ -61,6 +67,7 @@ class MotionParams:
     ir_angles: np.ndarray
     robot_radius: float
     drive: DriveParams
+    call_drift: float = 0.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
 
@@ -94,6 +101,8 @@ class RobotView:
         request: a link request reached it this tick.
         flag: the connected-component flag reached it this tick.
         centre: (2,) direction of the flock's centre (any length; only its angle is used).
+        call: its own call hop count (see module docs; large = no call).
+        nbr_call: (k,) its connections' call hop counts.
     """
 
     rel: np.ndarray
@@ -104,6 +113,8 @@ class RobotView:
     request: bool
     flag: bool
     centre: np.ndarray
+    call: int = 0
+    nbr_call: np.ndarray | None = None
 
 
 @dataclass
@@ -119,6 +130,7 @@ class Sensing:
         requests: (N,) bool.
         flags: (N,) bool.
         centre: (2,) the flock's centre of mass, world frame, m.
+        calls: (N,) int, call hop counts (module docs); None = no call drift.
     """
 
     poses: np.ndarray
@@ -129,6 +141,7 @@ class Sensing:
     requests: np.ndarray
     flags: np.ndarray
     centre: np.ndarray
+    calls: np.ndarray | None = None
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -180,6 +193,12 @@ def spring_driven(in_structure: np.ndarray, flags: np.ndarray, p: MotionParams) 
     return np.asarray(in_structure, dtype=bool)
 
 
+def call_drift(rel: np.ndarray, unit_dist: np.ndarray, p: MotionParams) -> np.ndarray:
+    """Drift velocities (M, 2) towards the chosen connections at ``rel`` (M, 2)."""
+    safe = np.where(unit_dist > 0.0, unit_dist, 1.0)
+    return np.where((unit_dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
+
+
 def behaviour(
     force: np.ndarray,
     driven: np.ndarray,
@@ -189,6 +208,7 @@ def behaviour(
     mode: np.ndarray,
     timer: np.ndarray,
     p: MotionParams,
+    drift: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Turn springs and search into wheel speeds, for M robots at once.
 
@@ -199,6 +219,7 @@ def behaviour(
         requests: (M,) bool, a link request arrived this tick.
         centre_dir: (M, 2) direction to the flock centre, robot frame.
         mode, timer: (M,) the search state and its timer (s), from the last tick.
+        drift: (M, 2) call drift velocity, robot frame, m/s, or None.
 
     Returns:
         ``(wheels (M, 2) rad/s, mode (M,), timer (M,))`` for the next tick.
@@ -228,8 +249,8 @@ def behaviour(
     new_mode = np.where(driven, HOME, new_mode)
     new_timer = np.where(driven, 0.0, new_timer)
 
-    # springs -> velocity command, capped
-    vel = p.gain * force
+    # springs (+ drift) -> velocity command, capped
+    vel = p.gain * force if drift is None else p.gain * force + drift
     speed = np.hypot(vel[:, 0], vel[:, 1])
     cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
     v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True)
@@ -270,6 +291,8 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
         request=bool(s.requests[i]),
         flag=bool(s.flags[i]),
         centre=to_robot_frame((s.centre - s.poses[i, :2])[None], s.poses[i, 2:3])[0],
+        call=0 if s.calls is None else int(s.calls[i]),
+        nbr_call=None if s.calls is None else s.calls[nbrs].copy(),
     )
 
 
@@ -284,9 +307,16 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams):
         for term in terms:  # summed in neighbour order, as a robot would
             force = force + term
     driven = spring_driven(np.array([view.in_structure]), np.array([view.flag]), p)
+    drift = None
+    if view.nbr_call is not None and p.call_drift > 0.0:
+        drift = np.zeros((1, 2))
+        if k and driven[0] and not view.in_structure:
+            j = int(np.argmin(view.nbr_call))  # first of the lowest, in neighbour order
+            if view.nbr_call[j] < view.call:
+                drift = call_drift(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
     wheels, new_mode, new_timer = behaviour(
         force[None], driven, view.ir[None], np.array([view.request]), view.centre[None],
-        np.array([mode], dtype=np.int8), np.array([timer]), p,
+        np.array([mode], dtype=np.int8), np.array([timer]), p, drift,
     )
     return wheels[0], force, int(new_mode[0]), float(new_timer[0])
 
@@ -318,9 +348,29 @@ class FlockController:
         np.add.at(force, owner, terms)  # unbuffered, in (owner, neighbour) order
         centre_dir = to_robot_frame(s.centre[None, :] - s.poses[:, :2], yaw)
         driven = spring_driven(s.in_structure, s.flags, p)
+        drift = None
+        if s.calls is not None and p.call_drift > 0.0:
+            drift = self._drift(s, owner, other, rel, driven)
         wheels, self.mode, self.timer = behaviour(force, driven, s.ir, s.requests, centre_dir,
-                                                  self.mode, self.timer, p)
+                                                  self.mode, self.timer, p, drift)
         c, si = np.cos(yaw), np.sin(yaw)
         world_force = np.stack([c * force[:, 0] - si * force[:, 1],
                                 si * force[:, 0] + c * force[:, 1]], axis=-1)
         return wheels, world_force
+
+    def _drift(self, s: Sensing, owner, other, rel, driven) -> np.ndarray:
+        """Call drift (N, 2), robot frame: towards each robot's first lowest-call neighbour."""
+        drift = np.zeros((self.n, 2))
+        if len(owner) == 0:
+            return drift
+        key = s.calls[other]
+        starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        lowest = np.minimum.reduceat(key, starts)
+        lowest_of_row = np.repeat(lowest, np.diff(np.r_[starts, len(owner)]))
+        rows = np.flatnonzero(key == lowest_of_row)
+        firsts = rows[np.unique(owner[rows], return_index=True)[1]]
+        who = owner[firsts]
+        use = driven[who] & ~s.in_structure[who] & (key[firsts] < s.calls[who])
+        firsts, who = firsts[use], who[use]
+        drift[who] = call_drift(rel[firsts], np.hypot(rel[firsts, 0], rel[firsts, 1]), self.params)
+        return drift

@@ -1,0 +1,314 @@
+"""One trial: a flock of MuJoCo robots growing a structure, tick by tick.
+
+Every tick (one control period):
+
+    sense    poses, IR ranges, the pruned Delaunay graph of the true positions (D = cutoff)
+    medium   last tick's messages delivered over connections (inside ``Growth.step``)
+    agents   growth: (a) genome -> ports, (b) links, (c) gradients;
+             motion: (d) springs and search -> wheel speeds (:mod:`swarm_mj.controller`)
+    actuate  ``World.step`` for one control period
+    observe  every attached sink gets a :class:`~swarm_mj.observe.base.Frame`
+
+A trial is a pure function of its config and seed: all randomness comes from
+:func:`swarm_mj.seeding.trial_rngs`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from swarm_mj import __version__
+from swarm_mj.config import ExperimentConfig
+from swarm_mj.controller import DriveParams, FlockController, MotionParams, Sensing
+from swarm_mj.growth import (
+    OPEN,
+    Growth,
+    Medium,
+    classify,
+    load_genome,
+    pruned_delaunay,
+)
+from swarm_mj.observe.base import Frame, Observer, SceneInfo
+from swarm_mj.seeding import trial_rngs
+
+SEED_ROBOT = 0
+
+
+def versions() -> dict[str, str]:
+    """Versions that a bit-identical comparison of results depends on."""
+    import mujoco
+
+    return {"swarm_mj": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__}
+
+
+def linked_edges(edges: np.ndarray, links: np.ndarray, n: int) -> np.ndarray:
+    """(E,) bool: which connections (E, 2) join two linked robots (links (L, 3))."""
+    if len(edges) == 0 or len(links) == 0:
+        return np.zeros(len(edges), dtype=bool)
+    a, b = links[:, 0].astype(np.int64), links[:, 1].astype(np.int64)
+    link_keys = np.minimum(a, b) * n + np.maximum(a, b)
+    edge_keys = edges[:, 0].astype(np.int64) * n + edges[:, 1]
+    return np.isin(edge_keys, link_keys)
+
+
+def flood_flags(flags: np.ndarray, edges: np.ndarray, seed: int) -> np.ndarray:
+    """One hop of the connected-component flag: a robot holds it this tick if it is the
+    seed or a connection held it last tick. ``flags`` (N,) bool, ``edges`` (E, 2)."""
+    new = np.zeros_like(flags)
+    new[seed] = True
+    if len(edges):
+        new[edges[:, 0]] |= flags[edges[:, 1]]
+        new[edges[:, 1]] |= flags[edges[:, 0]]
+    return new
+
+
+#: Call hop count of a robot that no call reached.
+NO_CALL = 1 << 20
+
+
+def flood_calls(calls: np.ndarray, edges: np.ndarray, callers: np.ndarray) -> np.ndarray:
+    """One hop of the recruiters' call: 0 on a robot with an open output port in the
+    structure, else 1 + the lowest count among its connections last tick (capped at
+    :data:`NO_CALL`). ``calls`` (N,) int, ``edges`` (E, 2), ``callers`` (N,) bool."""
+    new = np.full_like(calls, NO_CALL)
+    if len(edges):
+        np.minimum.at(new, edges[:, 0], calls[edges[:, 1]] + 1)
+        np.minimum.at(new, edges[:, 1], calls[edges[:, 0]] + 1)
+    new = np.minimum(new, NO_CALL)
+    new[callers] = 0
+    return new
+
+
+@dataclass
+class TickInfo:
+    """What one tick produced, for the stop rule and the progress line."""
+
+    links: int
+    structure_size: int
+    phenotype: str
+    settled: bool  # no new link possible (complete, or no recruiter can meet an acceptor)
+
+
+class Trial:
+    """A configured flock, ready to tick. Build with an experiment config and a seed."""
+
+    def __init__(self, cfg: ExperimentConfig, seed: int):
+        from swarm_mj.world import World, WorldConfig
+
+        self.cfg, self.seed = cfg, seed
+        rngs = trial_rngs(seed)
+        w, m, mo = cfg.world, cfg.medium, cfg.motion
+        self.genome = load_genome(cfg.genome_ref(), dict(cfg.genome.params))
+        self.world = World(
+            WorldConfig(
+                n_robots=w.n_robots,
+                fidelity=w.fidelity,
+                arena_size=tuple(w.arena_size),
+                walls=w.walls,
+                obstacles=tuple(w.obstacles),
+                placement_size=tuple(w.placement_size) or None,
+                ir_range=w.ir_range,
+                control_period=w.control_period,
+            ),
+            rngs["placement"],
+        )
+        self.n = w.n_robots
+        self.medium = Medium(rngs["medium"], loss=m.loss, latency=m.latency,
+                             duplicate=m.duplicate)
+        self.growth = Growth(self.genome, self.n, self.medium, seed_agent=SEED_ROBOT)
+        world = self.world
+        self.params = MotionParams(
+            springs=mo.springs, search=mo.search, k_att=mo.k_att, L_att=mo.L_att,
+            k_rep=mo.k_rep, L_rep=mo.L_rep, gain=mo.gain, speed_max=mo.speed_max,
+            search_speed=mo.search_speed, follow_distance=mo.follow_distance,
+            wait_time=mo.wait_time, call_drift=mo.call_drift,
+            control_period=w.control_period,
+            ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
+            robot_radius=world.robot_radius,
+            drive=DriveParams(world.wheel_radius, world.axle_track, world.max_wheel_speed,
+                              mo.turn_gain, mo.deadband),
+        )
+        self.controller = FlockController(self.params, self.n)
+        self.flags = np.zeros(self.n, dtype=bool)
+        self.flags[SEED_ROBOT] = True
+        self.calls = np.full(self.n, NO_CALL, dtype=np.int64)
+        self.step_index = 0
+        self._n_links = -1
+        self._phenotype = "partial"
+        self.last_forces = np.zeros((self.n, 2))
+        self.last_ir = np.zeros((self.n, 8))
+        self.last_edges = np.zeros((0, 2), dtype=np.int64)
+
+    @property
+    def sim_time(self) -> float:
+        return self.world.time
+
+    def scene_info(self) -> SceneInfo:
+        w = self.cfg.world
+        return SceneInfo(
+            n_robots=self.n, robot_radius=self.world.robot_radius,
+            arena_size=tuple(w.arena_size), obstacles=list(w.obstacles),
+            port_names=tuple(self.genome.port_names), control_period=w.control_period,
+            seed_robot=SEED_ROBOT, ir_angles=np.asarray(self.world.ir_angles),
+            ir_range=self.world.ir_range, world=self.world,
+        )
+
+    def settled(self) -> bool:
+        """No new link can be made: no port type has both an open output port on a robot
+        in the structure and an open input port on a robot outside it (or the structure
+        is complete)."""
+        g = self.growth
+        inside = g.in_structure()
+        recruiters = np.any((g.out_state == OPEN) & inside[:, None], axis=0)
+        acceptors = np.any((g.in_state == OPEN) & ~inside[:, None], axis=0)
+        return self._phenotype == "match" or not bool(np.any(recruiters & acceptors))
+
+    def tick(self) -> TickInfo:
+        """Advance one control period."""
+        world, g = self.world, self.growth
+        poses = world.poses
+        ir = world.ir_ranges()
+        graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff)
+        edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
+        g.step(graph)
+        links = g.links()
+        if len(links) != self._n_links:
+            self._n_links = len(links)
+            self._phenotype = classify(self.genome, links, g.grad, SEED_ROBOT)
+        self.flags = flood_flags(self.flags, edges, SEED_ROBOT)
+        inside = g.in_structure()
+        callers = inside & np.any(g.out_state == OPEN, axis=1)
+        self.calls = flood_calls(self.calls, edges, callers)
+        sensing = Sensing(
+            poses=poses, edges=edges, linked=linked_edges(edges, links, self.n),
+            in_structure=inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
+            flags=self.flags, centre=poses[:, :2].mean(axis=0),
+            calls=self.calls if self.params.call_drift > 0.0 else None,
+        )
+        wheels, self.last_forces = self.controller.step(sensing)
+        world.step(wheels)
+        self.step_index += 1
+        self.last_ir, self.last_edges = ir, edges
+        return TickInfo(
+            links=len(links), structure_size=int(inside.sum()), phenotype=self._phenotype,
+            settled=self.settled(),
+        )
+
+    def frame(self, info: TickInfo) -> Frame:
+        """The observers' view of the tick just made."""
+        g = self.growth
+        return Frame(
+            step=self.step_index, sim_time=self.sim_time, poses=self.world.poses,
+            connections=self.last_edges, links=g.links(), robot_state=g.robot_state(),
+            port_states=np.stack([g.in_state, g.out_state], axis=-1),
+            gradients=g.grad.copy(), forces=self.last_forces, ir=self.last_ir,
+            events=list(g.events),
+            metrics={
+                "links": info.links, "structure_size": info.structure_size,
+                "kinetic_energy": self.world.kinetic_energy(),
+                "messages_sent": g.messages_sent, "messages_dropped": g.messages_dropped,
+            },
+        )
+
+    def state_hash(self) -> str:
+        """sha256 of the final poses and the growth state."""
+        h = hashlib.sha256()
+        h.update(np.ascontiguousarray(self.world.data.qpos).tobytes())
+        h.update(self.growth.state_bytes())
+        return h.hexdigest()
+
+
+def run_trial(
+    cfg: ExperimentConfig,
+    seed: int,
+    observers: Sequence[Observer] = (),
+    progress: Callable[[str], None] | None = None,
+) -> dict:
+    """Run one trial to its stop rule or time limit; return the metrics.json dict.
+
+    Stop rule: no new link can be made (:meth:`Trial.settled`) and every robot slower
+    than ``stop.speed_threshold`` for ``stop.hold_time``, the speed being measured as the
+    net displacement over that window divided by its length (robots that jitter in place
+    at a connection's cutoff distance count as still); otherwise ``stop.max_time``.
+    """
+    wall0 = time.perf_counter()
+    trial = Trial(cfg, seed)
+    scene = trial.scene_info()
+    for ob in observers:
+        ob.start(scene)
+    stop = cfg.stop
+    t_complete = None
+    t_equilibrium = None
+    completed = False
+    window = max(1, int(round(stop.hold_time / cfg.world.control_period)))
+    history = np.empty((window + 1, trial.n, 2))  # ring buffer of positions
+    history[0] = trial.world.poses[:, :2]
+    next_report = 0.0
+    info = None
+    while trial.sim_time < stop.max_time - 1e-9:
+        info = trial.tick()
+        t = trial.sim_time
+        if info.phenotype == "match" and t_complete is None:
+            t_complete = t
+        k = trial.step_index
+        history[k % (window + 1)] = trial.world.poses[:, :2]
+        done = False
+        if info.settled and k >= window:
+            moved = np.hypot(*(history[k % (window + 1)] - history[(k - window) % (window + 1)]).T)
+            done = bool(np.all(moved < stop.speed_threshold * window * cfg.world.control_period))
+            if done:
+                t_equilibrium = t - window * cfg.world.control_period
+        if observers:
+            frame = trial.frame(info)
+            if done:
+                frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
+            for ob in observers:
+                ob.record(frame)
+        if progress is not None:
+            wall = time.perf_counter() - wall0
+            if wall >= next_report or done:
+                next_report = wall + 0.5
+                progress(
+                    f"t={t:6.1f}s links={info.links:3d} structure={info.structure_size:3d} "
+                    f"{info.phenotype:8s} x{t / max(wall, 1e-9):6.1f} real time"
+                )
+        if done:
+            completed = True
+            break
+    wall = time.perf_counter() - wall0
+    links = trial.growth.links()
+    names = trial.genome.port_names
+    metrics = {
+        "experiment": cfg.name,
+        "seed": seed,
+        "fidelity": cfg.world.fidelity,
+        "n_robots": trial.n,
+        "completed": completed,
+        "phenotype": info.phenotype if info else "partial",
+        "t_complete_s": t_complete,
+        "t_equilibrium_s": t_equilibrium,
+        "sim_time_s": trial.sim_time,
+        "wall_time_s": wall,
+        "links": [{"parent": int(p), "child": int(c), "port": names[int(k)]}
+                  for p, c, k in links],
+        "state_hash": trial.state_hash(),
+        "versions": versions(),
+    }
+    for ob in observers:
+        ob.close(metrics)
+    return metrics
+
+
+def print_progress(line: str) -> None:
+    """A live progress line on stderr (overwritten in place on a terminal)."""
+    if sys.stderr.isatty():
+        sys.stderr.write("\r" + line)
+    else:
+        sys.stderr.write(line + "\n")
+    sys.stderr.flush()
