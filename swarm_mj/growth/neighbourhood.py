@@ -10,8 +10,9 @@ A :class:`Graph` over N agents stores its undirected edges twice:
 Coincident points (distance 0) are handled by de-duplication: the Delaunay triangulation is
 built over the distinct positions; every copy of a position gets the Delaunay neighbours of
 its first copy, and the copies of one position are chained to each other (distance-0 edges,
-which are never pruned). Collinear inputs (and N <= 2) connect consecutive points along the
-line. Everything is O(N log N).
+which are never pruned). Distinct points so close that Qhull leaves them out of the
+triangulation ("coplanar") are connected to the vertex it merged them into. Collinear
+inputs (and N <= 2) connect consecutive points along the line. Everything is O(N log N).
 """
 
 from __future__ import annotations
@@ -151,6 +152,9 @@ def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
             tri = Delaunay(uniq)
             s = tri.simplices
             e = np.concatenate([s[:, [0, 1]], s[:, [1, 2]], s[:, [0, 2]]])
+            if len(tri.coplanar):
+                # points Qhull merged into a nearby vertex: connect them to that vertex
+                e = np.concatenate([e, tri.coplanar[:, [0, 2]]])
         except QhullError:
             e = _line_edges(uniq)
     else:
