@@ -147,8 +147,10 @@ def test_requests_received_and_one_new_link_per_agent_per_step():
     for _ in range(400):
         rep = gr.step(graph)
         seen_request |= gr.requests_received
+        # latency 0: a parent commits one link per step, its child one step later, so no
+        # agent appears twice among the links completed in one step
         per_agent = [a for link in rep.new_links for a in link[:2]]
-        assert len(per_agent) == len(set(per_agent)) or len(rep.new_links) <= 1
+        assert len(per_agent) == len(set(per_agent))
         if gr.quiescent(graph):
             break
     assert seen_request[gr.in_structure()][1:].all()  # every member was asked once

@@ -56,9 +56,9 @@ def test_match_partial_invalid():
     assert classify(genome, np.array([[1, 0, X]]), grad) == "invalid"
     # a body longer than the target
     longer = np.vstack([links, [[4, 9, X]]])
-    g2 = np.vstack([grad, [[5, -1]]]).astype(np.int32)
+    g2 = grad.copy()
     g2[9] = [5, -1]
-    assert classify(genome, longer, np.vstack([g2[:9], [[5, -1]]])) == "invalid"
+    assert classify(genome, longer, g2) == "invalid"
     # a complete shape whose non-link gradients are not settled yet is partial, not match
     unsettled = grad.copy()
     unsettled[2, Y] = 0  # agent 2 has no Y link
