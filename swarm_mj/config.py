@@ -93,6 +93,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "float", 0.0, low=0.0,
             doc="beta: free robots drift towards recruiters' calls at this speed, m/s (0 = off)",
         ),
+        "call_guidance": Key(
+            "bool", False, doc="HOME heads for the lowest recruiters' call, not the centre",
+        ),
+        "follow_timeout": Key(
+            "float", 0.0, low=0.0,
+            doc="alpha: following this long without a request -> leave for 3 s (0 = never)",
+        ),
     },
     "stop": {
         "max_time": Key("float", 600.0, low=0.0, doc="time limit, simulated s"),

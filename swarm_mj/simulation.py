@@ -57,6 +57,15 @@ def linked_edges(edges: np.ndarray, links: np.ndarray, n: int) -> np.ndarray:
     return np.isin(edge_keys, link_keys)
 
 
+def motion_edges(edges: np.ndarray, links: np.ndarray) -> np.ndarray:
+    """The pairs (M, 2), i < j, sorted, that carry springs: every connection, and every
+    link even when its connection is lost (linked robots keep tabs on each other)."""
+    if len(links) == 0:
+        return edges
+    pairs = np.sort(links[:, :2].astype(np.int64), axis=1)
+    return np.unique(np.concatenate([edges, pairs]), axis=0)
+
+
 def flood_flags(flags: np.ndarray, edges: np.ndarray, seed: int) -> np.ndarray:
     """One hop of the connected-component flag: a robot holds it this tick if it is the
     seed or a connection held it last tick. ``flags`` (N,) bool, ``edges`` (E, 2)."""
@@ -128,6 +137,7 @@ class Trial:
             k_rep=mo.k_rep, L_rep=mo.L_rep, gain=mo.gain, speed_max=mo.speed_max,
             search_speed=mo.search_speed, follow_distance=mo.follow_distance,
             wait_time=mo.wait_time, call_drift=mo.call_drift,
+            call_guidance=mo.call_guidance, follow_timeout=mo.follow_timeout,
             control_period=w.control_period,
             ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
             robot_radius=world.robot_radius,
@@ -185,11 +195,13 @@ class Trial:
         inside = g.in_structure()
         callers = inside & np.any(g.out_state == OPEN, axis=1)
         self.calls = flood_calls(self.calls, edges, callers)
+        springs = motion_edges(edges, links)
         sensing = Sensing(
-            poses=poses, edges=edges, linked=linked_edges(edges, links, self.n),
+            poses=poses, edges=springs, linked=linked_edges(springs, links, self.n),
             in_structure=inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
             flags=self.flags, centre=poses[:, :2].mean(axis=0),
-            calls=self.calls if self.params.call_drift > 0.0 else None,
+            calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
+            else None,
         )
         wheels, self.last_forces = self.controller.step(sensing)
         world.step(wheels)

@@ -8,6 +8,7 @@ from swarm_mj.controller.drive import DriveParams
 from swarm_mj.controller.flock import (
     FOLLOW,
     HOME,
+    LEAVE,
     WAIT,
     FlockController,
     MotionParams,
@@ -19,5 +20,5 @@ from swarm_mj.controller.flock import (
 
 __all__ = [
     "DriveParams", "FlockController", "MotionParams", "RobotView", "Sensing", "robot_step",
-    "robot_view", "HOME", "FOLLOW", "WAIT",
+    "robot_view", "HOME", "FOLLOW", "WAIT", "LEAVE",
 ]

@@ -29,6 +29,12 @@ open output port emit a "call" whose hop count is flooded over the connections l
 flag; a free robot under the springs also drifts at ``call_drift`` m/s towards its
 connection with the lowest call hop count, if that is lower than its own. It brings free
 robots to a recruiter that has none among its connections.
+
+Call guidance and follow timeout (additions to the paper, off by default): with
+``call_guidance``, HOME heads for the connection with the lowest call hop count when that
+is lower than the robot's own, and for the flock centre otherwise; with
+``follow_timeout > 0``, a robot that has followed obstacles that long without a link
+request LEAVEs: it heads home ignoring its IR for ``leave_time`` s, then HOMEs again.
 """
 
 from __future__ import annotations
@@ -39,8 +45,8 @@ import numpy as np
 
 from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
 
-HOME, FOLLOW, WAIT = 0, 1, 2
-MODE_NAMES = ("home", "follow", "wait")
+HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
+MODE_NAMES = ("home", "follow", "wait", "leave")
 
 
 @dataclass(frozen=True)
@@ -68,6 +74,9 @@ class MotionParams:
     robot_radius: float
     drive: DriveParams
     call_drift: float = 0.0
+    call_guidance: bool = False
+    follow_timeout: float = 0.0
+    leave_time: float = 3.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
 
@@ -209,7 +218,9 @@ def behaviour(
     timer: np.ndarray,
     p: MotionParams,
     drift: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    patience: np.ndarray | None = None,
+    guide_dir: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Turn springs and search into wheel speeds, for M robots at once.
 
     Args:
@@ -220,10 +231,16 @@ def behaviour(
         centre_dir: (M, 2) direction to the flock centre, robot frame.
         mode, timer: (M,) the search state and its timer (s), from the last tick.
         drift: (M, 2) call drift velocity, robot frame, m/s, or None.
+        patience: (M,) s spent following since the last request (None = zeros).
+        guide_dir: (M, 2) where HOME and LEAVE head, robot frame (None = ``centre_dir``).
 
     Returns:
-        ``(wheels (M, 2) rad/s, mode (M,), timer (M,))`` for the next tick.
+        ``(wheels (M, 2) rad/s, mode (M,), timer (M,), patience (M,))`` for the next tick.
     """
+    if patience is None:
+        patience = np.zeros(len(mode))
+    if guide_dir is None:
+        guide_dir = centre_dir
     dt = p.control_period
     seen = ir < p.ir_range
     front_seen = np.any(seen & p.front, axis=1)
@@ -246,8 +263,18 @@ def behaviour(
                          new_timer)
     lost = (new_mode == FOLLOW) & (new_timer >= p.lost_time)
     new_mode = np.where(lost, HOME, new_mode)
+    # patience: time spent following since the last request; out of it -> LEAVE
+    new_patience = np.where((new_mode == FOLLOW) & ~requests, patience + dt, 0.0)
+    impatient = (p.follow_timeout > 0.0) & (new_mode == FOLLOW) & (
+        new_patience >= p.follow_timeout)
+    new_mode = np.where(impatient, LEAVE, new_mode)
+    new_timer = np.where(impatient, 0.0, new_timer)
+    new_patience = np.where(impatient, 0.0, new_patience)
+    left = (new_mode == LEAVE) & (new_timer >= p.leave_time)
+    new_mode = np.where(left, HOME, new_mode)
     new_mode = np.where(driven, HOME, new_mode)
     new_timer = np.where(driven, 0.0, new_timer)
+    new_patience = np.where(driven, 0.0, new_patience)
 
     # springs (+ drift) -> velocity command, capped
     vel = p.gain * force if drift is None else p.gain * force + drift
@@ -255,9 +282,9 @@ def behaviour(
     cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
     v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True)
 
-    # HOME: forward towards the centre
-    norm = np.hypot(centre_dir[:, 0], centre_dir[:, 1])
-    home_vel = centre_dir * (p.search_speed / np.maximum(norm, 1e-12))[:, None]
+    # HOME and LEAVE: forward towards the guide (the centre, or the lowest call)
+    norm = np.hypot(guide_dir[:, 0], guide_dir[:, 1])
+    home_vel = guide_dir * (p.search_speed / np.maximum(norm, 1e-12))[:, None]
     home_vel = np.where((norm > 1e-9)[:, None], home_vel, 0.0)
     v_home, w_home = velocity_to_unicycle(home_vel, p.drive, reverse=False)
     w_home = np.clip(w_home, -p.search_turn_rate, p.search_turn_rate)
@@ -269,11 +296,11 @@ def behaviour(
                                                    0.5 * p.search_speed))
     w_follow = np.where(front_seen, turn, np.where(right_seen, w_track, -0.5 * turn))
 
-    v = np.select([driven, new_mode == HOME, new_mode == FOLLOW], [v_spring, v_home, v_follow],
-                  0.0)
-    w = np.select([driven, new_mode == HOME, new_mode == FOLLOW], [w_spring, w_home, w_follow],
-                  0.0)
-    return unicycle_to_wheels(v, w, p.drive), new_mode.astype(np.int8), new_timer
+    homing = (new_mode == HOME) | (new_mode == LEAVE)
+    v = np.select([driven, homing, new_mode == FOLLOW], [v_spring, v_home, v_follow], 0.0)
+    w = np.select([driven, homing, new_mode == FOLLOW], [w_spring, w_home, w_follow], 0.0)
+    wheels = unicycle_to_wheels(v, w, p.drive)
+    return wheels, new_mode.astype(np.int8), new_timer, new_patience
 
 
 def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
@@ -296,9 +323,10 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
     )
 
 
-def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams):
+def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
+               patience: float = 0.0):
     """The reference controller of one robot: ``(wheels (2,), force (2,) robot frame,
-    mode, timer)`` from its own view and last search state."""
+    mode, timer, patience)`` from its own view and last search state."""
     k = len(view.rel)
     force = np.zeros(2)
     if k:
@@ -308,17 +336,24 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams):
             force = force + term
     driven = spring_driven(np.array([view.in_structure]), np.array([view.flag]), p)
     drift = None
+    lowest = None  # the connection with the lowest call, if lower than this robot's own
+    if view.nbr_call is not None and k and not view.in_structure:
+        j = int(np.argmin(view.nbr_call))  # first of the lowest, in neighbour order
+        lowest = j if view.nbr_call[j] < view.call else None
     if view.nbr_call is not None and p.call_drift > 0.0:
         drift = np.zeros((1, 2))
-        if k and driven[0] and not view.in_structure:
-            j = int(np.argmin(view.nbr_call))  # first of the lowest, in neighbour order
-            if view.nbr_call[j] < view.call:
-                drift = call_drift(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
-    wheels, new_mode, new_timer = behaviour(
+        if lowest is not None and driven[0]:
+            j = lowest
+            drift = call_drift(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
+    guide = view.centre[None]
+    if p.call_guidance and lowest is not None:
+        guide = view.rel[lowest:lowest + 1]
+    wheels, new_mode, new_timer, new_patience = behaviour(
         force[None], driven, view.ir[None], np.array([view.request]), view.centre[None],
         np.array([mode], dtype=np.int8), np.array([timer]), p, drift,
+        np.array([patience]), guide,
     )
-    return wheels[0], force, int(new_mode[0]), float(new_timer[0])
+    return wheels[0], force, int(new_mode[0]), float(new_timer[0]), float(new_patience[0])
 
 
 @dataclass
@@ -332,10 +367,12 @@ class FlockController:
     n: int
     mode: np.ndarray = field(init=False)
     timer: np.ndarray = field(init=False)
+    patience: np.ndarray = field(init=False)
 
     def __post_init__(self):
         self.mode = np.full(self.n, HOME, dtype=np.int8)
         self.timer = np.zeros(self.n)
+        self.patience = np.zeros(self.n)
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
         """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
@@ -348,21 +385,30 @@ class FlockController:
         np.add.at(force, owner, terms)  # unbuffered, in (owner, neighbour) order
         centre_dir = to_robot_frame(s.centre[None, :] - s.poses[:, :2], yaw)
         driven = spring_driven(s.in_structure, s.flags, p)
-        drift = None
-        if s.calls is not None and p.call_drift > 0.0:
-            drift = self._drift(s, owner, other, rel, driven)
-        wheels, self.mode, self.timer = behaviour(force, driven, s.ir, s.requests, centre_dir,
-                                                  self.mode, self.timer, p, drift)
+        drift = guide = None
+        if s.calls is not None:
+            who, rows = self._lowest_calls(s, owner, other)
+            if p.call_drift > 0.0:
+                drift = np.zeros((n, 2))
+                use = driven[who]
+                w, r = who[use], rows[use]
+                drift[w] = call_drift(rel[r], np.hypot(rel[r, 0], rel[r, 1]), p)
+            if p.call_guidance:
+                guide = centre_dir.copy()
+                guide[who] = rel[rows]
+        wheels, self.mode, self.timer, self.patience = behaviour(
+            force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
+            self.patience, guide)
         c, si = np.cos(yaw), np.sin(yaw)
         world_force = np.stack([c * force[:, 0] - si * force[:, 1],
                                 si * force[:, 0] + c * force[:, 1]], axis=-1)
         return wheels, world_force
 
-    def _drift(self, s: Sensing, owner, other, rel, driven) -> np.ndarray:
-        """Call drift (N, 2), robot frame: towards each robot's first lowest-call neighbour."""
-        drift = np.zeros((self.n, 2))
+    def _lowest_calls(self, s: Sensing, owner, other) -> tuple[np.ndarray, np.ndarray]:
+        """Free robots with a connection whose call is lower than their own: ``(robots,
+        rows)``, ``rows`` indexing the directed edges of the first such lowest connection."""
         if len(owner) == 0:
-            return drift
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         key = s.calls[other]
         starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
         lowest = np.minimum.reduceat(key, starts)
@@ -370,7 +416,5 @@ class FlockController:
         rows = np.flatnonzero(key == lowest_of_row)
         firsts = rows[np.unique(owner[rows], return_index=True)[1]]
         who = owner[firsts]
-        use = driven[who] & ~s.in_structure[who] & (key[firsts] < s.calls[who])
-        firsts, who = firsts[use], who[use]
-        drift[who] = call_drift(rel[firsts], np.hypot(rel[firsts, 0], rel[firsts, 1]), self.params)
-        return drift
+        use = ~s.in_structure[who] & (key[firsts] < s.calls[who])
+        return who[use], firsts[use]

@@ -6,6 +6,7 @@ import pytest
 from swarm_mj.controller import (
     FOLLOW,
     HOME,
+    LEAVE,
     WAIT,
     DriveParams,
     FlockController,
@@ -104,30 +105,63 @@ def test_alpha_follows_an_obstacle_then_waits_on_a_request():
     assert fc.mode[0] == FOLLOW
 
 
-def test_fast_path_equals_per_robot_reference_on_random_scenes():
+@pytest.mark.parametrize(
+    "extra",
+    [dict(springs="gamma", search="alpha"), dict(springs="delta", search="beta"),
+     dict(springs="delta", search="beta", call_drift=0.05),
+     dict(springs="gamma", search="alpha", call_guidance=True, follow_timeout=1.0)],
+)
+def test_fast_path_equals_per_robot_reference_on_random_scenes(extra):
     rng = np.random.default_rng(3)
-    for springs, search in [("gamma", "alpha"), ("delta", "beta")]:
-        p = params(springs=springs, search=search)
-        for _ in range(20):
-            n = int(rng.integers(2, 30))
-            poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
-            pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                              if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
-            s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.5,
-                        ir=np.where(rng.random((n, 8)) < 0.3, rng.uniform(0, 0.05, (n, 8)),
-                                    0.05),
-                        requests=rng.random(n) < 0.2, flags=rng.random(n) < 0.5)
-            fc = FlockController(p, n)
-            fc.mode = rng.integers(0, 3, n).astype(np.int8)
-            fc.timer = rng.uniform(0, 5, n)
-            modes, timers = fc.mode.copy(), fc.timer.copy()
-            wheels, _ = fc.step(s)
-            owner, other, eidx = directed_edges(s.edges, n)
-            for i in range(n):
-                w, _, m, t = robot_step(robot_view(s, i, owner, other, eidx), int(modes[i]),
-                                        float(timers[i]), p)
-                np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
-                assert m == fc.mode[i] and t == pytest.approx(fc.timer[i])
+    p = params(**extra)
+    uses_calls = p.call_drift > 0 or p.call_guidance
+    for _ in range(20):
+        n = int(rng.integers(2, 30))
+        poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+        pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
+                          if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
+        s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.5,
+                    ir=np.where(rng.random((n, 8)) < 0.3, rng.uniform(0, 0.05, (n, 8)), 0.05),
+                    requests=rng.random(n) < 0.2, flags=rng.random(n) < 0.5)
+        if uses_calls:
+            s.calls = rng.integers(0, 5, n)
+        fc = FlockController(p, n)
+        fc.mode = rng.integers(0, 4, n).astype(np.int8)
+        fc.timer = rng.uniform(0, 5, n)
+        fc.patience = rng.uniform(0, 2, n)
+        modes, timers, patience = fc.mode.copy(), fc.timer.copy(), fc.patience.copy()
+        wheels, _ = fc.step(s)
+        owner, other, eidx = directed_edges(s.edges, n)
+        for i in range(n):
+            w, _, m, t, pa = robot_step(robot_view(s, i, owner, other, eidx), int(modes[i]),
+                                        float(timers[i]), p, float(patience[i]))
+            np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
+            assert m == fc.mode[i]
+            assert t == pytest.approx(fc.timer[i]) and pa == pytest.approx(fc.patience[i])
+
+
+def test_follow_timeout_leaves_then_homes_again():
+    p = params(follow_timeout=1.0)
+    fc = FlockController(p, 2)
+    ir = np.full((2, 8), 0.05)
+    ir[0, 5] = 0.02  # an obstacle on the right: follow it
+    s = sensing([[0, 0, 0], [1, 0, 0]], np.zeros((0, 2)), [], [False, True], ir=ir)
+    fc.mode[0] = FOLLOW
+    for _ in range(11):  # 1 s of following without a request (+1 tick for rounding)
+        fc.step(s)
+    assert fc.mode[0] == LEAVE
+    for _ in range(int(round(p.leave_time / p.control_period)) + 1):
+        fc.step(s)
+    assert fc.mode[0] == HOME
+
+
+def test_call_drift_pulls_a_free_robot_towards_the_lowest_call():
+    p = params(springs="delta", search="beta", call_drift=0.05, k_rep=0.0)
+    s = sensing([[0, 0, 0], [0.3, 0, 0], [-0.3, 0, 0]], [[0, 1], [0, 2]], [False, False],
+                [False, False, False], flags=np.array([True, True, True]))
+    s.calls = np.array([3, 2, 1])
+    wheels, _ = FlockController(p, 3).step(s)
+    assert wheels[0, 0] < 0 and wheels[0, 1] < 0  # backs towards robot 2 (call 1), behind it
 
 
 def test_decisions_ignore_robots_outside_the_connections():
