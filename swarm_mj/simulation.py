@@ -170,13 +170,15 @@ class Trial:
         )
 
     def settled(self) -> bool:
-        """No new link can be made: no port type has both an open output port on a robot
-        in the structure and an open input port on a robot outside it (or the structure
-        is complete)."""
+        """No new link can be made: no handshake is half made, and no port type has both an
+        open output port on a robot in the structure and an open input port on a robot
+        outside it (or the structure is complete)."""
         g = self.growth
         inside = g.in_structure()
         recruiters = np.any((g.out_state == OPEN) & inside[:, None], axis=0)
         acceptors = np.any((g.in_state == OPEN) & ~inside[:, None], axis=0)
+        if len(g.half_links()):
+            return False  # a link is being made
         return self._phenotype == "match" or not bool(np.any(recruiters & acceptors))
 
     def tick(self) -> TickInfo:
@@ -195,10 +197,16 @@ class Trial:
         inside = g.in_structure()
         callers = inside & np.any(g.out_state == OPEN, axis=1)
         self.calls = flood_calls(self.calls, edges, callers)
-        springs = motion_edges(edges, links)
+        # a half-made link (the recruiter committed, its CONFIRM not yet through) holds
+        # its two robots together like a link, so that the handshake can finish
+        half = g.half_links()
+        tied = np.concatenate([links, half]) if len(half) else links
+        moving_inside = inside.copy()
+        moving_inside[half[:, 1]] = True
+        springs = motion_edges(edges, tied)
         sensing = Sensing(
-            poses=poses, edges=springs, linked=linked_edges(springs, links, self.n),
-            in_structure=inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
+            poses=poses, edges=springs, linked=linked_edges(springs, tied, self.n),
+            in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
             flags=self.flags, centre=poses[:, :2].mean(axis=0),
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
@@ -303,9 +311,9 @@ def run_trial(
         "n_robots": trial.n,
         "completed": completed,
         "phenotype": info.phenotype if info else "partial",
-        "t_complete_s": t_complete,
-        "t_equilibrium_s": t_equilibrium,
-        "sim_time_s": trial.sim_time,
+        "t_complete_s": _round_time(t_complete),
+        "t_equilibrium_s": _round_time(t_equilibrium),
+        "sim_time_s": _round_time(trial.sim_time),
         "wall_time_s": wall,
         "links": [{"parent": int(p), "child": int(c), "port": names[int(k)]}
                   for p, c, k in links],
@@ -315,6 +323,11 @@ def run_trial(
     for ob in observers:
         ob.close(metrics)
     return metrics
+
+
+def _round_time(t: float | None) -> float | None:
+    """Simulated times to the microsecond (they are sums of physics timesteps)."""
+    return None if t is None else round(t, 6)
 
 
 def print_progress(line: str) -> None:

@@ -203,6 +203,22 @@ class Growth:
         """Agent -> its pending handshake, for the agents that have one."""
         return {i: rec.pending for i, rec in self._agents.items() if rec.pending is not None}
 
+    def half_links(self) -> np.ndarray:
+        """``(H, 3)`` rows ``(parent, child, port)``, sorted: links committed at the parent
+        whose child is still pending on the same request (its CONFIRM not yet received).
+
+        Not links yet (``links`` leaves them out), but each end knows its partner: the
+        mobile controller keeps such pairs together so that the handshake can finish.
+        """
+        rows = []
+        for i, pend in self.pending().items():
+            if pend.role != ACCEPTOR:
+                continue
+            prec = self._agents.get(pend.peer)
+            if prec is not None and (i, pend.port, pend.rid) in prec.out_links:
+                rows.append((pend.peer, i, pend.port))
+        return np.array(sorted(rows), dtype=np.int64).reshape(-1, 3)
+
     def consistency_errors(self) -> list[str]:
         """Violations of the link invariants (empty when all hold). For tests and checks.
 

@@ -44,11 +44,13 @@ def test_lost_confirm_leaves_the_acceptor_pending_then_resolves():
             half_open_seen = True  # committed at the recruiter, pending at the acceptor
             assert gr.pending()[1].role == "acceptor"
             assert not gr.in_structure()[1]
+            assert gr.half_links().tolist() == [[0, 1, 0]]  # each end knows its partner
     assert lost and half_open_seen
     assert gr.links().tolist() == [[0, 1, 0]]
     kinds = [k for _, k, *_ in medium.log]
     assert kinds.count(ACCEPT) >= 2 and kinds.count(CONFIRM) >= 1  # retransmitted, re-confirmed
     assert gr.pending() == {}
+    assert gr.half_links().tolist() == []
     assert gr.grad[:, 0].tolist() == [0, 1]
 
 
