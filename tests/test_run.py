@@ -1,0 +1,127 @@
+"""``swarm-mj run`` and ``swarm-mj sweep``: outputs, determinism, one-line errors."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from swarm_mj.commands.sweep import parse_seeds
+from swarm_mj.config import load_experiment
+from swarm_mj.errors import UserError
+from swarm_mj.simulation import run_trial
+from swarm_mj.sweep import run_sweep, summarise
+
+ROOT = Path(__file__).parents[1]
+FIG5 = str(ROOT / "experiments" / "fig5_creature.toml")
+SHORT = ["--set", "stop.max_time=3"]
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "swarm_mj.cli", *args], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+def test_run_writes_metrics_config_and_picture(tmp_path):
+    res = cli("run", FIG5, "--seed", "14", "--out", str(tmp_path), "--quiet")
+    assert res.returncode == 0, res.stderr
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert set(m) == {"experiment", "seed", "fidelity", "n_robots", "completed", "phenotype",
+                      "t_complete_s", "t_equilibrium_s", "sim_time_s", "wall_time_s", "links",
+                      "state_hash", "versions"}
+    assert (m["experiment"], m["seed"], m["fidelity"], m["n_robots"]) == (
+        "fig5_creature", 14, "planar", 20)
+    assert m["completed"] and m["phenotype"] == "match" and len(m["links"]) == 8
+    assert m["t_complete_s"] <= m["t_equilibrium_s"] <= m["sim_time_s"] <= 600
+    assert set(m["versions"]) == {"swarm_mj", "mujoco", "numpy"}
+    assert len(m["state_hash"]) == 64
+    assert all(set(ln) == {"parent", "child", "port"} for ln in m["links"])
+    cfg = json.loads((tmp_path / "config.json").read_text())
+    assert cfg["world"]["n_robots"] == 20 and cfg["motion"]["k_att"] == 0.6
+    assert (tmp_path / "final.png").stat().st_size > 1000
+
+
+def test_summary_and_progress_are_printed(tmp_path):
+    res = cli("run", FIG5, "--out", str(tmp_path), *SHORT)
+    assert res.returncode == 0
+    assert "fig5_creature seed 0 (planar, 20 robots)" in res.stdout
+    assert "real time" in res.stderr and "links=" in res.stderr  # the progress line
+
+
+def test_same_seed_bit_identical_across_processes_and_seeds_differ(tmp_path):
+    hashes = []
+    for seed, out in ((3, "a"), (3, "b"), (4, "c")):
+        assert cli("run", FIG5, "--seed", str(seed), "--out", str(tmp_path / out), "--quiet",
+                   *SHORT).returncode == 0
+        hashes.append(json.loads((tmp_path / out / "metrics.json").read_text())["state_hash"])
+    assert hashes[0] == hashes[1] != hashes[2]
+    in_process = run_trial(load_experiment(FIG5, ["stop.max_time=3"]), 3)
+    assert in_process["state_hash"] == hashes[0]
+
+
+def test_set_overrides_reach_the_run(tmp_path):
+    res = cli("run", FIG5, "--out", str(tmp_path), "--quiet", "--set", "world.n_robots=12",
+              "--fidelity", "wheeled", *SHORT)
+    assert res.returncode == 0, res.stderr
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert (m["n_robots"], m["fidelity"]) == (12, "wheeled")
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--set", "motion.k_atx=1"], "motion.k_atx: found an unknown key"),
+        (["--set", "world.n_robots=many"], "world.n_robots: found 'many' (str)"),
+        (["--set", "world.n_robots=5000"], "world.n_robots"),  # cannot fit in the arena
+        (["--seed", "-1"], "--seed"),
+        (["--rerun", "sideways"], "--rerun"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(tmp_path, args, needle):
+    res = cli("run", FIG5, "--out", str(tmp_path), "--quiet", *args)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_missing_experiment_file(tmp_path):
+    res = cli("run", str(tmp_path / "nope.toml"))
+    assert res.returncode == 2 and "nope.toml: found no such file" in res.stderr
+
+
+def test_sweep_keeps_results_and_resumes(tmp_path):
+    seen = []
+    results = run_sweep(FIG5, [0, 1], tmp_path, ["stop.max_time=2"], workers=1,
+                        on_result=seen.append)
+    assert sorted(results) == [0, 1] and len(seen) == 2
+    assert (tmp_path / "seed1" / "metrics.json").exists()
+    again = []
+    resumed = run_sweep(FIG5, [0, 1, 2], tmp_path, ["stop.max_time=2"], workers=1,
+                        on_result=again.append)
+    assert [m["seed"] for m in again] == [2]  # 0 and 1 read back, not rerun
+    assert resumed[0]["state_hash"] == results[0]["state_hash"]
+    s = summarise(resumed, [0, 1, 2, 3])
+    assert s.n == 4 and s.missing == (3,) and s.successes == 0
+
+
+def test_sweep_in_parallel_gives_the_same_results(tmp_path):
+    serial = run_sweep(FIG5, [5, 6], tmp_path / "s", ["stop.max_time=2"], workers=1)
+    parallel = run_sweep(FIG5, [5, 6], tmp_path / "p", ["stop.max_time=2"], workers=2)
+    assert {s: m["state_hash"] for s, m in serial.items()} == {
+        s: m["state_hash"] for s, m in parallel.items()}
+
+
+def test_sweep_command_prints_success_counts(tmp_path):
+    res = cli("sweep", FIG5, "--seeds", "0-1", "--out", str(tmp_path), *SHORT,
+              "--require", "1")
+    assert res.returncode == 1  # nothing completes in 3 s: --require fails the command
+    assert "fig5_creature (planar): 0/2 successes" in res.stdout
+
+
+def test_parse_seeds():
+    assert parse_seeds("0-3,7,9-10") == [0, 1, 2, 3, 7, 9, 10]
+    for bad in ("a", "3-1", "-2", ""):
+        with pytest.raises(UserError):
+            parse_seeds(bad)

@@ -1,0 +1,48 @@
+"""The paper's four scenarios, end to end: frozen fixed-seed regressions, and the
+20-seed success-rate check of the mobile-morphogenesis issue (>= 19/20 planar, >= 18/20
+for fig5_creature in wheeled fidelity)."""
+
+import json
+import platform
+from pathlib import Path
+
+import pytest
+
+from swarm_mj.simulation import versions
+from swarm_mj.sweep import run_sweep, summarise
+
+ROOT = Path(__file__).parents[1]
+GOLDEN = json.loads((ROOT / "tests" / "golden" / "scenarios.json").read_text())
+
+import sys  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "tests" / "golden"))
+from regenerate import run_case  # noqa: E402
+
+
+@pytest.mark.parametrize("case", GOLDEN["cases"],
+                         ids=lambda c: f"{c['experiment']}-{c['fidelity']}-seed{c['seed']}")
+def test_fixed_seed_regression(case):
+    got = run_case(case["experiment"], case["seed"], case["fidelity"])
+    assert got["phenotype"] == "match" and got["completed"]
+    assert got["links"] == case["links"]
+    for key in ("t_complete_s", "t_equilibrium_s", "sim_time_s"):
+        assert got[key] == case[key], key
+    if platform.machine() == GOLDEN["machine"] and versions() == GOLDEN["versions"]:
+        assert got["state_hash"] == case["state_hash"]  # bit-identical final state
+
+
+@pytest.mark.parametrize(
+    "experiment, fidelity, required",
+    [("fig4_creature", "planar", 19), ("fig5_creature", "planar", 19),
+     ("fig5h_chain9", "planar", 19), ("fig5i_t3p6", "planar", 19),
+     ("fig5_creature", "wheeled", 18)],
+)
+def test_twenty_seeds_succeed(tmp_path, experiment, fidelity, required):
+    seeds = list(range(20))
+    results = run_sweep(str(ROOT / "experiments" / f"{experiment}.toml"), seeds, tmp_path,
+                        [f"world.fidelity={fidelity}"], workers=2)
+    summary = summarise(results, seeds)
+    assert summary.errors == 0 and not summary.missing
+    assert summary.successes >= required, summary.lines(experiment)
+    assert all(results[s]["sim_time_s"] <= 600.0 for s in seeds)
