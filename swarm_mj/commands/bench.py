@@ -3,9 +3,14 @@
 Each figure comes from one function in :data:`BENCHMARKS`, ``f(args) -> list[str]`` (lines to
 print); add a function to add a figure. ``--only NAME`` runs one of them.
 
-Scenes: ``N`` robots in a square arena of side ``0.2 sqrt(N)`` m (23 % of the floor covered),
-each driven with its own constant random wheel speeds, so robots collide with each other and
-with the walls.
+Scenes (physics, ir): ``N`` robots in a square arena of side ``0.2 sqrt(N)`` m (23 % of the
+floor covered), each driven with its own constant random wheel speeds, so robots collide with
+each other and with the walls.
+
+Whole model (``model``): :class:`swarm_mj.simulation.Trial` of an experiment (default
+``experiments/fig5_creature.toml``) with ``N`` robots in a square arena that keeps the
+experiment's density (fig5: 20 robots on 1.70 x 1.80 m, so 1000 robots on 12.4 x 12.4 m),
+ticked ``--ticks`` times; the wall time of every tick is split by stage.
 """
 
 from __future__ import annotations
@@ -14,6 +19,8 @@ import argparse
 import math
 import platform
 import time
+
+DEFAULT_EXPERIMENT = "experiments/fig5_creature.toml"
 
 
 def _world(n: int, fidelity: str, ir_mode: str = "fast", seed: int = 0):
@@ -79,8 +86,98 @@ def bench_ir(args: argparse.Namespace) -> list[str]:
     return lines
 
 
+def model_trial(n: int, experiment: str = DEFAULT_EXPERIMENT, seed: int = 0,
+                overrides: tuple[str, ...] = ()):
+    """A :class:`~swarm_mj.simulation.Trial` of ``experiment`` with ``n`` robots, in a square
+    arena of the experiment's robot density."""
+    from swarm_mj.config import load_experiment
+    from swarm_mj.simulation import Trial
+
+    base = load_experiment(experiment, list(overrides))
+    w, h = base.world.arena_size
+    side = math.sqrt(n * w * h / base.world.n_robots)
+    cfg = load_experiment(experiment, [*overrides, f"world.n_robots={n}",
+                                       f"world.arena_size=[{side:.4f}, {side:.4f}]",
+                                       "world.placement_size=[]"])
+    return Trial(cfg, seed), side
+
+
+#: The stages of ``Trial.tick`` timed by ``bench_model``: (name, owner attribute, method).
+MODEL_STAGES = (("sense", "world", "ir_ranges"),
+                ("nbrhood", None, "pruned_delaunay"),
+                ("growth", "growth", "step"),
+                ("motion", "controller", "step"),
+                ("physics", "world", "step"))
+
+
+def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
+    """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds)``. The stage
+    functions are wrapped on the instances (and ``pruned_delaunay`` in the simulation
+    module) for the run only; "other" is the rest of ``Trial.tick``."""
+    import swarm_mj.simulation as sim
+
+    spent = {name: 0.0 for name, _, _ in MODEL_STAGES}
+
+    def timed(name, f):
+        def wrapper(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                spent[name] += time.perf_counter() - t0
+        return wrapper
+
+    saved = sim.pruned_delaunay
+    for name, owner, attr in MODEL_STAGES:
+        if owner is None:
+            sim.pruned_delaunay = timed(name, saved)
+        else:
+            obj = getattr(trial, owner)
+            setattr(obj, attr, timed(name, getattr(obj, attr)))
+    try:
+        t0 = time.perf_counter()
+        for _ in range(ticks):
+            trial.tick()
+        total = time.perf_counter() - t0
+    finally:
+        sim.pruned_delaunay = saved
+        for _, owner, attr in MODEL_STAGES:
+            if owner is not None:
+                delattr(getattr(trial, owner), attr)
+    spent["other"] = total - sum(spent.values())
+    return spent, total
+
+
+def bench_model(args: argparse.Namespace) -> list[str]:
+    """The whole model (Trial.tick): ms per tick by stage, robot-seconds per wall second."""
+    import resource
+
+    names = [name for name, _, _ in MODEL_STAGES] + ["other"]
+    lines = [f"whole model (Trial.tick of {args.experiment}, {args.ticks} ticks after "
+             f"{args.warmup} warm-up; ms per tick by stage):",
+             "  " + f"{'fidelity':8} {'N':>6} {'arena m':>7} {'build s':>7} " + " ".join(
+                 f"{n:>8}" for n in names) + f" {'total':>8} {'robot-s/s':>10} "
+             f"{'links':>5} {'maxrss MB':>9}"]
+    for fidelity in args.fidelity:
+        for n in args.robots:
+            t0 = time.perf_counter()
+            trial, side = model_trial(n, args.experiment,
+                                      overrides=(f"world.fidelity={fidelity}",))
+            build = time.perf_counter() - t0
+            for _ in range(args.warmup):
+                trial.tick()
+            spent, total = _time_model(trial, args.ticks)
+            sim = args.ticks * trial.cfg.world.control_period
+            rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+            lines.append("  " + f"{fidelity:8} {n:6d} {side:7.2f} {build:7.2f} " + " ".join(
+                f"{spent[k] / args.ticks * 1e3:8.2f}" for k in names)
+                + f" {total / args.ticks * 1e3:8.2f} {n * sim / total:10.0f} "
+                f"{len(trial.growth.links()):5d} {rss:9.0f}")
+    return lines
+
+
 #: The benchmarks, in the order they print: (name, function).
-BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir)]
+BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir), ("model", bench_model)]
 
 
 def _int_list(text: str) -> list[int]:
@@ -107,6 +204,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulated seconds per physics figure (default 2)")
     p.add_argument("--only", choices=[name for name, _ in BENCHMARKS],
                    help="run one benchmark only")
+    p.add_argument("--experiment", default=DEFAULT_EXPERIMENT,
+                   help=f"experiment of the model benchmark (default {DEFAULT_EXPERIMENT})")
+    p.add_argument("--ticks", type=int, default=50,
+                   help="timed ticks per model figure (default 50)")
+    p.add_argument("--warmup", type=int, default=10,
+                   help="untimed ticks before them (default 10)")
     p.set_defaults(func=main)
 
 
@@ -117,6 +220,9 @@ def main(args: argparse.Namespace) -> int:
 
     if not args.seconds > 0:
         raise UserError("--seconds", "", repr(args.seconds), "a number > 0")
+    if args.ticks < 1 or args.warmup < 0:
+        raise UserError("--ticks/--warmup", "", f"{args.ticks}/{args.warmup}",
+                        "ticks >= 1, warm-up >= 0")
     args.robots = _int_list(args.robots) if isinstance(args.robots, str) else args.robots
     if isinstance(args.fidelity, str):
         args.fidelity = ["planar", "wheeled"] if args.fidelity == "both" else [args.fidelity]
