@@ -28,15 +28,19 @@ class Graph:
         self.n = int(n)
         e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
         if len(e):
-            e = np.sort(e, axis=1)
-            e = e[e[:, 0] != e[:, 1]]
-            e = np.unique(e, axis=0)
-            if len(e) and (e.min() < 0 or e.max() >= self.n):
+            lo, hi = np.minimum(e[:, 0], e[:, 1]), np.maximum(e[:, 0], e[:, 1])
+            keep = lo != hi
+            lo, hi = lo[keep], hi[keep]
+            if len(lo) and (lo.min() < 0 or hi.max() >= self.n):
                 raise ValueError("edge endpoint out of range")
+            # unique rows, lexicographic: one int64 key per row (i * n + j), 1-D unique
+            key = _unique_ints(lo * self.n + hi)
+            e = np.stack([key // self.n, key % self.n], axis=1)
         self.edges = e.astype(np.int32).reshape(-1, 2)
         src = np.concatenate([self.edges[:, 0], self.edges[:, 1]])
         dst = np.concatenate([self.edges[:, 1], self.edges[:, 0]])
-        order = np.lexsort((dst, src))
+        # the (src, dst) pairs are distinct: sorting their keys = lexsort((dst, src))
+        order = np.argsort(src.astype(np.int64) * self.n + dst)
         self.indices = dst[order].astype(np.int32)
         counts = np.bincount(src, minlength=self.n) if len(src) else np.zeros(self.n, int)
         self.indptr = np.zeros(self.n + 1, dtype=np.int64)
@@ -129,6 +133,40 @@ def _line_edges(pts: np.ndarray) -> np.ndarray:
     return np.stack([order[:-1], order[1:]], axis=1)
 
 
+def _unique_ints(key: np.ndarray) -> np.ndarray:
+    """``np.unique`` of a 1-D int array (sorted, distinct), by sort and mask."""
+    key = np.sort(key)
+    if len(key) > 1:
+        keep = np.empty(len(key), dtype=bool)
+        keep[0] = True
+        np.not_equal(key[1:], key[:-1], out=keep[1:])
+        key = key[keep]
+    return key
+
+
+def _unique_points(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``np.unique(pts, axis=0, return_index=True, return_inverse=True)`` for (N, 2) float
+    points, without its structured-dtype sort: a stable lexsort by (x, y), the same order
+    and the same first copies."""
+    n = len(pts)
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    sp = pts[order]
+    new = np.empty(n, dtype=bool)
+    new[0] = True
+    np.logical_or(sp[1:, 0] != sp[:-1, 0], sp[1:, 1] != sp[:-1, 1], out=new[1:])
+    inverse = np.empty(n, dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return sp[new], order[new], inverse
+
+
+def _unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
+    """``np.unique(np.sort(e, axis=1), axis=0)`` for (K, 2) indices in 0..m-1, by int64
+    keys ``i * m + j`` (same rows, same order, same dtype)."""
+    a, b = e[:, 0].astype(np.int64), e[:, 1].astype(np.int64)
+    key = _unique_ints(np.minimum(a, b) * m + np.maximum(a, b))
+    return np.stack([key // m, key % m], axis=1).astype(e.dtype)
+
+
 def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
     """Delaunay triangulation of ``points`` without the edges longer than ``cutoff``.
 
@@ -144,8 +182,7 @@ def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
     n = len(pts)
     if n < 2:
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
-    uniq, first, inverse = np.unique(pts, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
+    uniq, first, inverse = _unique_points(pts)
     m = len(uniq)
     if m >= 3:
         try:
@@ -160,7 +197,7 @@ def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
     else:
         e = _line_edges(uniq)
     if len(e):
-        e = np.unique(np.sort(e, axis=1), axis=0)
+        e = _unique_pairs(e, m)
         length = np.linalg.norm(uniq[e[:, 0]] - uniq[e[:, 1]], axis=1)
         e = e[length <= cutoff]
     if m == n:
