@@ -4,7 +4,7 @@ MuJoCo's rangefinder (like ``mj_ray``) tests every geom in the scene: 1000 robot
 cost ~380 ms per call. Here the rays are horizontal, so each robot's shell is a circle and
 each wall or box obstacle an axis-aligned rectangle in 2D; robot-robot candidates come from a
 ``scipy.spatial.cKDTree`` over the robot centres (pairs closer than rim + range + radius),
-walls and obstacles (a handful) are tested against every ray. The result is the same reading
+walls and obstacles (a handful) against the rays whose origin is within range of them. The result is the same reading
 as MuJoCo's rangefinder with ``cutoff = ir_range`` (nearest non-negative hit distance along
 the ray, clipped to ``ir_range``; nothing seen = ``ir_range``), to ~1e-12 m for planar robots
 (tests/world/test_raycast.py checks 1e-6 on random scenes). For wheeled robots the rays are
@@ -18,6 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
+
+#: Slack (m) of the static-shape culling in :func:`cast`: far above rounding errors.
+_CULL_MARGIN = 1e-6
 
 
 def _ray_circle(o, d, c, r):
@@ -89,21 +92,35 @@ def cast(
     if n == 0:
         return out.reshape(0, s)
     reach = radius if reach is None else reach
+    flat = out.reshape(-1)
+    o_flat, d_flat = origins.reshape(-1, 2), d.reshape(-1, 2)
+    # Static shapes: only the (ray, shape) pairs whose origin lies within range (plus a
+    # margin for rounding) of the shape are tested. A ray hits a shape no nearer than the
+    # distance from its origin to it, and every reading is clipped to max_range, so the
+    # pairs left out change nothing.
+    reach_sq = (max_range + _CULL_MARGIN) ** 2
     if rects is not None and len(rects):
         rects = np.asarray(rects, dtype=float)
-        t = _ray_rect(origins[:, :, None, :], d[:, :, None, :], rects[:, :2], rects[:, 2:])
-        out = np.minimum(out, t.min(axis=-1))
+        ox, oy = o_flat[:, 0, None], o_flat[:, 1, None]
+        dx = np.maximum(np.maximum(rects[:, 0] - ox, ox - rects[:, 2]), 0.0)
+        dy = np.maximum(np.maximum(rects[:, 1] - oy, oy - rects[:, 3]), 0.0)
+        ray, shape = np.nonzero(dx * dx + dy * dy <= reach_sq)
+        if len(ray):
+            t = _ray_rect(o_flat[ray], d_flat[ray], rects[shape, :2], rects[shape, 2:])
+            np.minimum.at(flat, ray, t)
     if circles is not None and len(circles):
         circles = np.asarray(circles, dtype=float)
-        t = _ray_circle(origins[:, :, None, :], d[:, :, None, :], circles[:, :2], circles[:, 2])
-        out = np.minimum(out, t.min(axis=-1))
+        gap = np.hypot(o_flat[:, 0, None] - circles[:, 0], o_flat[:, 1, None] - circles[:, 1])
+        ray, shape = np.nonzero(gap - circles[:, 2] <= max_range + _CULL_MARGIN)
+        if len(ray):
+            t = _ray_circle(o_flat[ray], d_flat[ray], circles[shape, :2], circles[shape, 2])
+            np.minimum.at(flat, ray, t)
     if n > 1:
         pairs = cKDTree(centres).query_pairs(reach + max_range + radius, output_type="ndarray")
         if len(pairs):
             src = np.concatenate([pairs[:, 0], pairs[:, 1]])
             dst = np.concatenate([pairs[:, 1], pairs[:, 0]])
             t = _ray_circle(origins[src], d[src], centres[dst][:, None, :], radius)  # (P, S)
-            flat = out.reshape(-1)
             idx = (src[:, None] * s + np.arange(s)).reshape(-1)
             np.minimum.at(flat, idx, t.reshape(-1))
     return np.minimum(out, max_range)
