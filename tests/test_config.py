@@ -87,3 +87,13 @@ def test_bad_toml_and_missing_file(tmp_path):
         load_experiment(bad)
     with pytest.raises(UserError, match="no such file"):
         load_experiment(tmp_path / "missing.toml")
+
+
+def test_every_key_is_documented():
+    from swarm_mj.config import SCHEMA
+
+    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
+    for section, keys in SCHEMA.items():
+        assert f"### [{section}]" in doc
+        for key in keys:
+            assert f"| `{key}` |" in doc, f"{section}.{key} is not in docs/experiments.md"
