@@ -163,7 +163,9 @@ def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, n
     owner = np.concatenate([e[:, 0], e[:, 1]])
     other = np.concatenate([e[:, 1], e[:, 0]])
     index = np.concatenate([np.arange(len(e)), np.arange(len(e))])
-    order = np.lexsort((other, owner))
+    # = np.lexsort((other, owner)): a stable sort of one int64 key per row
+    width = max(int(n), int(other.max()) + 1 if len(other) else 1)
+    order = np.argsort(owner * width + other, kind="stable")
     return owner[order], other[order], index[order]
 
 
@@ -381,8 +383,9 @@ class FlockController:
         yaw = s.poses[:, 2]
         rel = to_robot_frame(s.poses[other, :2] - s.poses[owner, :2], yaw[owner])
         terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
-        force = np.zeros((n, 2))
-        np.add.at(force, owner, terms)  # unbuffered, in (owner, neighbour) order
+        # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)
+        force = np.stack([np.bincount(owner, terms[:, 0], minlength=n),
+                          np.bincount(owner, terms[:, 1], minlength=n)], axis=-1)
         centre_dir = to_robot_frame(s.centre[None, :] - s.poses[:, :2], yaw)
         driven = spring_driven(s.in_structure, s.flags, p)
         drift = guide = None
