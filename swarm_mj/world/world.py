@@ -94,7 +94,7 @@ class World:
             circles, dtype=float).reshape(-1, 3)
 
     def _warning_count(self) -> int:
-        return int(sum(w.number for w in self.data.warning))
+        return int(np.sum(self.data.warning.number))
 
     # -- API ----------------------------------------------------------------------------
     @property
