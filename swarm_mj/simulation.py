@@ -26,6 +26,7 @@ import numpy as np
 from swarm_mj import __version__
 from swarm_mj.config import ExperimentConfig
 from swarm_mj.controller import DriveParams, FlockController, MotionParams, Sensing
+from swarm_mj.errors import RunError
 from swarm_mj.growth import (
     OPEN,
     Growth,
@@ -252,6 +253,10 @@ def run_trial(
 ) -> dict:
     """Run one trial to its stop rule or time limit; return the metrics.json dict.
 
+    A run that fails at run time (:class:`~swarm_mj.errors.RunError`, e.g. a physics
+    blow-up) ends there: its metrics say so under ``"error"`` and the observers are still
+    closed, so that what they recorded is kept.
+
     Stop rule: no new link can be made (:meth:`Trial.settled`) and every robot slower
     than ``stop.speed_threshold`` for ``stop.hold_time``, the speed being measured as the
     net displacement over that window divided by its length (robots that jitter in place
@@ -269,38 +274,42 @@ def run_trial(
     window = max(1, int(round(stop.hold_time / cfg.world.control_period)))
     history = np.empty((window + 1, trial.n, 2))  # ring buffer of positions
     history[0] = trial.world.poses[:, :2]
+    hold = window * cfg.world.control_period  # the hold time, in whole ticks
     next_report = 0.0
     info = None
-    while trial.sim_time < stop.max_time - 1e-9:
-        info = trial.tick()
-        t = trial.sim_time
-        if info.phenotype == "match" and t_complete is None:
-            t_complete = t
-        k = trial.step_index
-        history[k % (window + 1)] = trial.world.poses[:, :2]
-        done = False
-        if info.settled and k >= window:
-            moved = np.hypot(*(history[k % (window + 1)] - history[(k - window) % (window + 1)]).T)
-            done = bool(np.all(moved < stop.speed_threshold * window * cfg.world.control_period))
+    error = None
+    try:
+        while trial.sim_time < stop.max_time - 1e-9:
+            info = trial.tick()
+            t = trial.sim_time
+            if info.phenotype == "match" and t_complete is None:
+                t_complete = t
+            k = trial.step_index
+            history[k % (window + 1)] = trial.world.poses[:, :2]
+            done = False
+            if info.settled and k >= window:
+                done = _still(history, k, window, stop.speed_threshold * hold)
+                if done:
+                    t_equilibrium = t - hold
+            if observers:
+                frame = trial.frame(info)
+                if done:
+                    frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
+                for ob in observers:
+                    ob.record(frame)
+            if progress is not None:
+                wall = time.perf_counter() - wall0
+                if wall >= next_report or done:
+                    next_report = wall + 0.5
+                    progress(
+                        f"t={t:6.1f}s links={info.links:3d} structure={info.structure_size:3d} "
+                        f"{info.phenotype:8s} x{t / max(wall, 1e-9):6.1f} real time"
+                    )
             if done:
-                t_equilibrium = t - window * cfg.world.control_period
-        if observers:
-            frame = trial.frame(info)
-            if done:
-                frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
-            for ob in observers:
-                ob.record(frame)
-        if progress is not None:
-            wall = time.perf_counter() - wall0
-            if wall >= next_report or done:
-                next_report = wall + 0.5
-                progress(
-                    f"t={t:6.1f}s links={info.links:3d} structure={info.structure_size:3d} "
-                    f"{info.phenotype:8s} x{t / max(wall, 1e-9):6.1f} real time"
-                )
-        if done:
-            completed = True
-            break
+                completed = True
+                break
+    except RunError as err:  # a physics blow-up: say so, keep what was made
+        error = str(err)
     wall = time.perf_counter() - wall0
     links = trial.growth.links()
     names = trial.genome.port_names
@@ -320,9 +329,18 @@ def run_trial(
         "state_hash": trial.state_hash(),
         "versions": versions(),
     }
+    if error is not None:
+        metrics["error"] = error
     for ob in observers:
         ob.close(metrics)
     return metrics
+
+
+def _still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:
+    """Every robot moved less than ``max_move`` (m) over the last ``window`` ticks.
+    ``history`` is a ring buffer (window + 1, N, 2) of positions; tick ``k`` is the newest."""
+    moved = history[k % (window + 1)] - history[(k - window) % (window + 1)]
+    return bool(np.all(np.hypot(moved[:, 0], moved[:, 1]) < max_move))
 
 
 def _round_time(t: float | None) -> float | None:

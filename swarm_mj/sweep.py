@@ -36,11 +36,7 @@ def _trial(experiment: str, overrides: list[str], seed: int, out: str) -> dict:
     from swarm_mj.simulation import run_trial
 
     cfg = load_experiment(experiment, overrides)
-    try:
-        metrics = run_trial(cfg, seed)
-    except RunError as err:
-        metrics = {"experiment": cfg.name, "seed": seed, "error": str(err),
-                   "completed": False, "phenotype": "invalid"}
+    metrics = run_trial(cfg, seed)  # a run-time failure is recorded under "error"
     path = Path(out) / f"seed{seed}"
     path.mkdir(parents=True, exist_ok=True)
     write_json_atomic(path / "metrics.json", metrics)

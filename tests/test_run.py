@@ -125,3 +125,27 @@ def test_parse_seeds():
     for bad in ("a", "3-1", "-2", ""):
         with pytest.raises(UserError):
             parse_seeds(bad)
+
+
+def test_a_run_that_blows_up_says_so_and_keeps_its_results(tmp_path, monkeypatch, capsys):
+    from swarm_mj import cli
+    from swarm_mj.errors import RunError
+    from swarm_mj.world import World
+
+    real_step = World.step
+
+    def failing_step(self, wheels):
+        if self.time > 1.0:
+            raise RunError(f"physics blow-up at t={self.time:.2f}s: test")
+        real_step(self, wheels)
+
+    monkeypatch.setattr(World, "step", failing_step)
+    rc = cli.main(["run", FIG5, "--out", str(tmp_path), "--quiet", "--video",
+                   str(tmp_path / "v.mp4")])
+    assert rc == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "physics blow-up at t=1.00s" in err[0] and str(tmp_path) in err[0]
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert "physics blow-up" in m["error"] and not m["completed"]
+    assert m["sim_time_s"] == pytest.approx(1.0, abs=0.11)  # stopped where it failed
+    assert (tmp_path / "final.png").exists() and (tmp_path / "v.mp4").stat().st_size > 0

@@ -13,7 +13,7 @@ import json
 import sys
 from pathlib import Path
 
-from swarm_mj.errors import UserError
+from swarm_mj.errors import RunError, UserError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -71,6 +71,10 @@ def main(args: argparse.Namespace) -> int:
     observers = observers_from_args(args, out)
     metrics = run_trial(cfg, seed, observers, progress=None if args.quiet else print_progress)
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+    if "error" in metrics:
+        if sys.stderr.isatty():
+            sys.stderr.write("\n")
+        raise RunError(f"{metrics['error']} (results so far in {out}/)")
     if not args.quiet:
         if sys.stderr.isatty():
             sys.stderr.write("\n")
