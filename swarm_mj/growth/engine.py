@@ -156,6 +156,11 @@ class Growth:
         self._cap_in = np.asarray(genome.capacity_in, dtype=np.int32)
         self._cap_out = np.asarray(genome.capacity_out, dtype=np.int32)
         self._agents: dict[int, AgentLinks] = {}
+        # indexes over the records, kept by _handshake (the only writer of links and
+        # handshakes), so that a step costs nothing for agents with nothing to do
+        self._pending_agents: set[int] = set()  # agents with a pending handshake
+        self._parent_agents: set[int] = set()  # agents with at least one out-link
+        self._links_cache: np.ndarray | None = None  # links(), until a link is committed
         self.requests_received = np.zeros(n, dtype=bool)
         self.events: list[str] = []
         self.step_count = 0
@@ -180,6 +185,11 @@ class Growth:
 
     def links(self) -> np.ndarray:
         """``(L, 3)`` int64 rows ``(parent, child, port index)``, sorted; committed at both ends."""
+        if self._links_cache is None:
+            self._links_cache = self._links()
+        return self._links_cache.copy()
+
+    def _links(self) -> np.ndarray:
         child_side = {(p, i, port) for i, rec in self._agents.items()
                       for p, port, _ in rec.in_links}
         parent_side = {(j, c, port) for j, rec in self._agents.items()
@@ -211,7 +221,8 @@ class Growth:
         mobile controller keeps such pairs together so that the handshake can finish.
         """
         rows = []
-        for i, pend in self.pending().items():
+        for i in self._pending_agents:
+            pend = self._agents[i].pending
             if pend.role != ACCEPTOR:
                 continue
             prec = self._agents.get(pend.peer)
@@ -261,8 +272,7 @@ class Growth:
         """
         if self.medium.in_flight_kinds() & {ACCEPT, CONFIRM}:
             return False
-        if any(rec.pending is not None and rec.pending.role == ACCEPTOR
-               for rec in self._agents.values()):
+        if any(self._agents[i].pending.role == ACCEPTOR for i in self._pending_agents):
             return False
         for par, child, port in self.links():
             if self.grad[child, port] != _child_grad(int(self.grad[par, port])):
@@ -308,14 +318,14 @@ class Growth:
         recruiters = np.flatnonzero(self._in_struct & (self.out_state == OPEN).any(axis=1))
         active = set(recruiters.tolist())
         active.update(i for i, msgs in inbox.items() if any(m.kind != GRAD for m in msgs))
-        active.update(i for i, rec in self._agents.items() if rec.pending is not None)
+        active.update(self._pending_agents)
         for i in sorted(active):
             msgs = [m for m in inbox.get(i, ()) if m.kind != GRAD]
             self._handshake(i, now, msgs, graph.neighbours(i))
 
         # (c) gradients
         grad_agents = {i for i, msgs in inbox.items() if any(m.kind == GRAD for m in msgs)}
-        grad_agents.update(i for i, rec in self._agents.items() if rec.out_links)
+        grad_agents.update(self._parent_agents)
         for i in sorted(grad_agents):
             self._gradients(i, now, [m for m in inbox.get(i, ()) if m.kind == GRAD])
 
@@ -344,6 +354,19 @@ class Growth:
     def _handshake(self, i: int, now: int, msgs: list[Message], nbrs: np.ndarray) -> None:
         """Agent i's link protocol for one step: reads only its view, inbox and neighbours."""
         me = self.agent(i)
+        n_links = len(me.in_links) + len(me.out_links)
+        self._handshake_agent(i, now, msgs, nbrs, me)
+        if me.pending is None:
+            self._pending_agents.discard(i)
+        else:
+            self._pending_agents.add(i)
+        if me.out_links:
+            self._parent_agents.add(i)
+        if len(me.in_links) + len(me.out_links) != n_links:
+            self._links_cache = None
+
+    def _handshake_agent(self, i: int, now: int, msgs: list[Message], nbrs: np.ndarray,
+                         me: AgentLinks) -> None:
         v = self._view(i)
         committed = False
         for m in msgs:
