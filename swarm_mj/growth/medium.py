@@ -95,9 +95,19 @@ class Medium:
         """
         out: dict[int, list[Message]] = {}
         q = self._queue
+        due = []
         while q and q[0][0] <= step:
-            _, _, msg = heapq.heappop(q)
-            if graph.has_edge(msg.src, msg.dst):
+            due.append(heapq.heappop(q)[2])
+        if not due:
+            return out
+        if hasattr(graph, "has_edges"):  # one vectorised look-up for all of them
+            connected = graph.has_edges(np.fromiter((m.src for m in due), np.int64, len(due)),
+                                        np.fromiter((m.dst for m in due), np.int64, len(due)))
+            connected = connected.tolist()
+        else:
+            connected = [graph.has_edge(m.src, m.dst) for m in due]
+        for msg, ok in zip(due, connected, strict=True):
+            if ok:
                 out.setdefault(msg.dst, []).append(msg)
                 self.messages_delivered += 1
             else:

@@ -55,6 +55,17 @@ class Graph:
         k = int(np.searchsorted(row, j))
         return k < len(row) and int(row[k]) == j
 
+    def has_edges(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """``has_edge`` for arrays of pairs: ``(K,)`` bool."""
+        i, j = np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64)
+        ok = (i != j) & (i >= 0) & (i < self.n) & (j >= 0) & (j < self.n)
+        keys = self.__dict__.get("_keys")
+        if keys is None:  # edges are sorted rows i < j: their keys are sorted
+            keys = self._keys = self.edges[:, 0].astype(np.int64) * self.n + self.edges[:, 1]
+        want = np.minimum(i, j) * self.n + np.maximum(i, j)
+        k = np.minimum(np.searchsorted(keys, want), max(len(keys) - 1, 0))
+        return ok & (keys[k] == want) if len(keys) else np.zeros(len(i), dtype=bool)
+
     def degree(self) -> np.ndarray:
         """``(N,)`` number of neighbours of every agent."""
         return np.diff(self.indptr)
@@ -101,6 +112,10 @@ class CompleteGraph(Graph):
 
     def has_edge(self, i: int, j: int) -> bool:
         return i != j and 0 <= i < self.n and 0 <= j < self.n
+
+    def has_edges(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        i, j = np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64)
+        return (i != j) & (i >= 0) & (i < self.n) & (j >= 0) & (j < self.n)
 
     def degree(self) -> np.ndarray:
         return np.full(self.n, max(self.n - 1, 0), dtype=np.int64)
