@@ -4,10 +4,11 @@ MuJoCo's rangefinder (like ``mj_ray``) tests every geom in the scene: 1000 robot
 cost ~380 ms per call. Here the rays are horizontal, so each robot's shell is a circle and
 each wall or box obstacle an axis-aligned rectangle in 2D; robot-robot candidates come from a
 ``scipy.spatial.cKDTree`` over the robot centres (pairs closer than rim + range + radius),
-walls and obstacles (a handful) against the rays whose origin is within range of them. The result is the same reading
-as MuJoCo's rangefinder with ``cutoff = ir_range`` (nearest non-negative hit distance along
-the ray, clipped to ``ir_range``; nothing seen = ``ir_range``), to ~1e-12 m for planar robots
-(tests/world/test_raycast.py checks 1e-6 on random scenes). For wheeled robots the rays are
+walls and obstacles (a handful) against the rays of the robots within range of them. The
+result is the same reading as MuJoCo's rangefinder with ``cutoff = ir_range`` (nearest
+non-negative hit distance along the ray, clipped to ``ir_range``; nothing seen =
+``ir_range``), to ~1e-12 m for planar robots (tests/world/test_raycast.py checks 1e-6 on
+random scenes). For wheeled robots the rays are
 projected onto the floor plane, which ignores their small pitch and roll.
 
 ``cast_reference`` is the per-ray reference path (plain loops); the vectorised ``cast``
@@ -94,25 +95,31 @@ def cast(
     reach = radius if reach is None else reach
     flat = out.reshape(-1)
     o_flat, d_flat = origins.reshape(-1, 2), d.reshape(-1, 2)
-    # Static shapes: only the (ray, shape) pairs whose origin lies within range (plus a
-    # margin for rounding) of the shape are tested. A ray hits a shape no nearer than the
-    # distance from its origin to it, and every reading is clipped to max_range, so the
-    # pairs left out change nothing.
-    reach_sq = (max_range + _CULL_MARGIN) ** 2
+    centres = np.asarray(centres, dtype=float)
+    # Static shapes: only the robots within range of a shape (their centre within
+    # reach + max_range, plus a margin for rounding) have their rays tested against it. A
+    # ray hits a shape no nearer than the distance from its origin to it, and every reading
+    # is clipped to max_range, so the pairs left out change nothing.
+    near = max_range + reach + _CULL_MARGIN
+    rays = np.arange(s)
     if rects is not None and len(rects):
         rects = np.asarray(rects, dtype=float)
-        ox, oy = o_flat[:, 0, None], o_flat[:, 1, None]
-        dx = np.maximum(np.maximum(rects[:, 0] - ox, ox - rects[:, 2]), 0.0)
-        dy = np.maximum(np.maximum(rects[:, 1] - oy, oy - rects[:, 3]), 0.0)
-        ray, shape = np.nonzero(dx * dx + dy * dy <= reach_sq)
-        if len(ray):
+        cx, cy = centres[:, 0, None], centres[:, 1, None]
+        dx = np.maximum(np.maximum(rects[:, 0] - cx, cx - rects[:, 2]), 0.0)
+        dy = np.maximum(np.maximum(rects[:, 1] - cy, cy - rects[:, 3]), 0.0)
+        robot, shape = np.nonzero(dx * dx + dy * dy <= near * near)
+        if len(robot):
+            ray = (robot[:, None] * s + rays).reshape(-1)
+            shape = np.repeat(shape, s)
             t = _ray_rect(o_flat[ray], d_flat[ray], rects[shape, :2], rects[shape, 2:])
             np.minimum.at(flat, ray, t)
     if circles is not None and len(circles):
         circles = np.asarray(circles, dtype=float)
-        gap = np.hypot(o_flat[:, 0, None] - circles[:, 0], o_flat[:, 1, None] - circles[:, 1])
-        ray, shape = np.nonzero(gap - circles[:, 2] <= max_range + _CULL_MARGIN)
-        if len(ray):
+        gap = np.hypot(centres[:, 0, None] - circles[:, 0], centres[:, 1, None] - circles[:, 1])
+        robot, shape = np.nonzero(gap - circles[:, 2] <= near)
+        if len(robot):
+            ray = (robot[:, None] * s + rays).reshape(-1)
+            shape = np.repeat(shape, s)
             t = _ray_circle(o_flat[ray], d_flat[ray], circles[shape, :2], circles[shape, 2])
             np.minimum.at(flat, ray, t)
     if n > 1:
