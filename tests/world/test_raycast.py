@@ -82,3 +82,34 @@ def test_cast_matches_reference():
     b = raycast.cast_reference(origins, dirs, centres, 0.054, 0.1, rects, circles)
     np.testing.assert_allclose(a, b, atol=1e-12)
     assert np.sum(a < 0.1) > 20
+
+
+def _cast_unculled(origins, dirs, centres, radius, max_range, rects, circles):
+    """cast() as it was before the wall/obstacle culling: every ray against every shape."""
+    d = dirs / np.linalg.norm(dirs, axis=-1, keepdims=True)
+    out = np.full(origins.shape[:2], np.inf)
+    t = raycast._ray_rect(origins[:, :, None, :], d[:, :, None, :], rects[:, :2], rects[:, 2:])
+    out = np.minimum(out, t.min(axis=-1))
+    t = raycast._ray_circle(origins[:, :, None, :], d[:, :, None, :], circles[:, :2],
+                            circles[:, 2])
+    out = np.minimum(out, t.min(axis=-1))
+    robots = raycast.cast(origins, dirs, centres, radius, max_range)
+    return np.minimum(np.minimum(out, max_range), robots)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_culling_changes_nothing(seed):
+    rng = np.random.default_rng(seed)
+    n, s, r = 200, 8, 0.054
+    centres = rng.uniform(-1.0, 1.0, (n, 2))
+    ang = rng.uniform(-np.pi, np.pi, (n, s))
+    ang[:10] = 0.0  # axis-parallel rays
+    ang[10:20] = np.pi / 2
+    dirs = np.stack([np.cos(ang), np.sin(ang)], -1)
+    origins = centres[:, None, :] + r * dirs
+    rects = np.array([[-1.1, -1.1, 1.1, -1.05], [-1.1, 1.05, 1.1, 1.1], [-1.1, -1.1, -1.05, 1.1],
+                      [1.05, -1.1, 1.1, 1.1], [0.1, 0.1, 0.3, 0.2]])
+    circles = np.array([[-0.5, 0.5, 0.1], [0.5, -0.5, 0.2]])
+    a = raycast.cast(origins, dirs, centres, r, 0.1, rects, circles)
+    b = _cast_unculled(origins, dirs, centres, r, 0.1, rects, circles)
+    assert a.tobytes() == b.tobytes()
