@@ -11,14 +11,22 @@ from typing import Any, Protocol
 
 import numpy as np
 
-#: Robot growth states, in the paper's colour code (Fig. 2).
-ACCEPTING = 0  #: not in the structure (grey)
-RECRUITING = 1  #: in the structure, with an open output port (blue)
-INTEGRATED = 2  #: in the structure, no open output port (green)
-STATE_NAMES = ("accepting", "recruiting", "integrated")
+# Robot growth states in the paper's colour code (Fig. 2): ACCEPTING, not in the structure
+# (grey); RECRUITING, in the structure with an open output port (blue); INTEGRATED, in the
+# structure with no open output port (green). Port states, as in ``Frame.port_states``:
+# OPEN / BUSY / CLOSED. Both defined once, by the growth core.
+from swarm_mj.growth.ports import (
+    ACCEPTING,
+    BUSY,
+    CLOSED,
+    INTEGRATED,
+    OPEN,
+    RECRUITING,
+)
+from swarm_mj.growth.ports import ROBOT_STATE_NAMES as STATE_NAMES
 
-#: Port states, as stored in ``Frame.port_states``.
-OPEN, BUSY, CLOSED = 0, 1, 2
+__all__ = ["ACCEPTING", "RECRUITING", "INTEGRATED", "STATE_NAMES", "OPEN", "BUSY", "CLOSED",
+           "SceneInfo", "Frame", "Observer"]
 
 
 @dataclass(frozen=True)
