@@ -34,6 +34,7 @@ from swarm_mj.growth import (
     classify,
     load_genome,
     pruned_delaunay,
+    target_structure,
 )
 from swarm_mj.observe.base import Frame, Observer, SceneInfo
 from swarm_mj.seeding import trial_rngs
@@ -115,6 +116,7 @@ class Trial:
         rngs = trial_rngs(seed)
         w, m, mo = cfg.world, cfg.medium, cfg.motion
         self.genome = load_genome(cfg.genome_ref(), dict(cfg.genome.params))
+        self.target = target_structure(self.genome)
         self.world = World(
             WorldConfig(
                 n_robots=w.n_robots,
@@ -152,6 +154,7 @@ class Trial:
         self.step_index = 0
         self._n_links = -1
         self._phenotype = "partial"
+        self._half = np.zeros((0, 3), dtype=np.int64)
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
@@ -176,10 +179,10 @@ class Trial:
         outside it (or the structure is complete)."""
         g = self.growth
         inside = g.in_structure()
+        if len(self._half):
+            return False  # a link is being made
         recruiters = np.any((g.out_state == OPEN) & inside[:, None], axis=0)
         acceptors = np.any((g.in_state == OPEN) & ~inside[:, None], axis=0)
-        if len(g.half_links()):
-            return False  # a link is being made
         return self._phenotype == "match" or not bool(np.any(recruiters & acceptors))
 
     def tick(self) -> TickInfo:
@@ -193,14 +196,15 @@ class Trial:
         links = g.links()
         if len(links) != self._n_links:
             self._n_links = len(links)
-            self._phenotype = classify(self.genome, links, g.grad, SEED_ROBOT)
+            self._phenotype = classify(self.genome, links, g.grad, SEED_ROBOT,
+                                       target=self.target)
         self.flags = flood_flags(self.flags, edges, SEED_ROBOT)
         inside = g.in_structure()
         callers = inside & np.any(g.out_state == OPEN, axis=1)
         self.calls = flood_calls(self.calls, edges, callers)
         # a half-made link (the recruiter committed, its CONFIRM not yet through) holds
         # its two robots together like a link, so that the handshake can finish
-        half = g.half_links()
+        half = self._half = g.half_links()
         tied = np.concatenate([links, half]) if len(half) else links
         moving_inside = inside.copy()
         moving_inside[half[:, 1]] = True
