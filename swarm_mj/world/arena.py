@@ -140,10 +140,14 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray) -> mujoco.MjSpec:
             ("wall_north", [0, H / 2 + t], [W / 2, t]),
             ("wall_south", [0, -H / 2 - t], [W / 2, t]),
         ):
-            wb.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX,
-                        pos=[pos[0], pos[1], WALL_HALF_HEIGHT],
-                        size=[size[0], size[1], WALL_HALF_HEIGHT],
-                        rgba=[0.45, 0.45, 0.5, 1], **bits)
+            # one static body per wall: with the walls on the world body, its bounding box
+            # spans the arena and every robot is a broad-phase candidate against it (a
+            # third of the collision time at N = 1000); same contacts, same results
+            wall = wb.add_body(name=name)
+            wall.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX,
+                          pos=[pos[0], pos[1], WALL_HALF_HEIGHT],
+                          size=[size[0], size[1], WALL_HALF_HEIGHT],
+                          rgba=[0.45, 0.45, 0.5, 1], **bits)
     for i, ob in enumerate(cfg.obstacles):
         x, y = ob["pos"]
         if ob["kind"] == "box":

@@ -82,7 +82,7 @@ class World:
         m = self.model
         rects, circles = [], []
         for g in range(m.ngeom):
-            if m.geom_bodyid[g] != 0 or m.geom_contype[g] != robot.BODY_BIT:
+            if m.body_weldid[m.geom_bodyid[g]] != 0 or m.geom_contype[g] != robot.BODY_BIT:
                 continue
             x, y = m.geom_pos[g, :2]
             if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
