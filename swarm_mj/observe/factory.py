@@ -124,6 +124,9 @@ def observers_from_args(args: argparse.Namespace, out_dir: Path) -> list:
     mode, rrd = parse_rerun(getattr(args, "rerun", None), out_dir)
     video = _mp4("--video", getattr(args, "video", None))
     video3d = _mp4("--video-3d", getattr(args, "video_3d", None))
+    if video is not None and video3d is not None and video.resolve() == video3d.resolve():
+        # two ffmpeg writers on one file: the last to close silently replaces the other
+        raise UserError("--video-3d", "", repr(str(video3d)), "a path other than --video's")
     fps = _fps(getattr(args, "video_fps", DEFAULT_FPS))
     size_text = getattr(args, "video_size", None)
     port = _port(getattr(args, "rerun_port", 9876))
