@@ -227,3 +227,16 @@ def test_full_run_writes_what_it_was_asked(full):
     out, _, with3d = full
     want = {"config.json", "final.png", "metrics.json", "recording.rrd", "top.mp4"}
     assert set(os.listdir(out)) == want | ({"3d.mp4"} if with3d else set())
+
+
+def test_one_path_for_both_videos_is_a_one_line_error(tmp_path):
+    same = tmp_path / "v.mp4"
+    cmd = [sys.executable, "-m", "swarm_mj.cli", "run", str(EXPERIMENT), "--quiet",
+           "--out", str(tmp_path), "--video", str(same), "--video-3d", str(same)]
+    res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert res.returncode == 2
+    assert res.stderr.strip().splitlines() == [
+        f"swarm-mj run: error: --video-3d: found {str(same)!r}, expected a path other than "
+        "--video's"
+    ]
+    assert not same.exists() and not (tmp_path / "metrics.json").exists()
