@@ -66,6 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     except RunError as err:
         print(f"swarm-mj {args.command}: run failed: {err}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"swarm-mj {args.command}: interrupted", file=sys.stderr)
+        return 130
     return int(rc or 0)
 
 

@@ -258,8 +258,8 @@ def run_trial(
     """Run one trial to its stop rule or time limit; return the metrics.json dict.
 
     A run that fails at run time (:class:`~swarm_mj.errors.RunError`, e.g. a physics
-    blow-up) ends there: its metrics say so under ``"error"`` and the observers are still
-    closed, so that what they recorded is kept.
+    blow-up) or is interrupted (Ctrl-C) ends there: its metrics say so under ``"error"``
+    and the observers are still closed, so that what they recorded is kept.
 
     Stop rule: no new link can be made (:meth:`Trial.settled`) and every robot slower
     than ``stop.speed_threshold`` for ``stop.hold_time``, the speed being measured as the
@@ -314,6 +314,8 @@ def run_trial(
                 break
     except RunError as err:  # a physics blow-up: say so, keep what was made
         error = str(err)
+    except KeyboardInterrupt:
+        error = f"interrupted at t={trial.sim_time:.1f}s"
     wall = time.perf_counter() - wall0
     links = trial.growth.links()
     names = trial.genome.port_names

@@ -2,7 +2,8 @@
 
 Each trial writes ``DIR/seed<S>/metrics.json`` as soon as it finishes (atomically:
 written to a temporary name, then renamed), so a sweep that is interrupted or loses a
-worker keeps every finished result, and a rerun skips the seeds already done. A trial
+worker keeps every finished result, and a rerun skips the seeds already done (it runs
+again those whose metrics record an ``"error"``: a blow-up or an interruption). A trial
 is a pure function of (config, seed), so results do not depend on the number of workers
 or on the order trials finish in.
 """
@@ -103,10 +104,11 @@ def run_sweep(
     todo = []
     for seed in seeds:
         path = out / f"seed{seed}" / "metrics.json"
-        if resume and path.exists():
-            results[seed] = json.loads(path.read_text())
+        done = json.loads(path.read_text()) if resume and path.exists() else None
+        if done is not None and "error" not in done:
+            results[seed] = done
         else:
-            todo.append(seed)
+            todo.append(seed)  # not run yet, or failed / interrupted: run again
     if workers <= 1:
         for seed in todo:
             results[seed] = _trial(experiment, list(overrides), seed, str(out))

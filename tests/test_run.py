@@ -149,3 +149,23 @@ def test_a_run_that_blows_up_says_so_and_keeps_its_results(tmp_path, monkeypatch
     assert "physics blow-up" in m["error"] and not m["completed"]
     assert m["sim_time_s"] == pytest.approx(1.0, abs=0.11)  # stopped where it failed
     assert (tmp_path / "final.png").exists() and (tmp_path / "v.mp4").stat().st_size > 0
+
+
+def test_an_interrupted_run_keeps_its_results_and_a_sweep_reruns_it(tmp_path, monkeypatch):
+    from swarm_mj.world import World
+
+    real_step = World.step
+
+    def interrupted_step(self, wheels):
+        if self.time > 1.0:
+            raise KeyboardInterrupt
+        real_step(self, wheels)
+
+    monkeypatch.setattr(World, "step", interrupted_step)
+    results = run_sweep(FIG5, [0], tmp_path, ["stop.max_time=2"], workers=1)
+    assert results[0]["error"].startswith("interrupted at t=1.0")
+    assert json.loads((tmp_path / "seed0" / "metrics.json").read_text())["error"]
+    monkeypatch.setattr(World, "step", real_step)
+    rerun = []
+    run_sweep(FIG5, [0], tmp_path, ["stop.max_time=2"], workers=1, on_result=rerun.append)
+    assert len(rerun) == 1 and "error" not in rerun[0]  # the failed seed ran again
