@@ -36,6 +36,7 @@ from swarm_mj.growth import (
     pruned_delaunay,
     target_structure,
 )
+from swarm_mj.growth.neighbourhood import unique_pairs
 from swarm_mj.observe.base import Frame, Observer, SceneInfo
 from swarm_mj.seeding import trial_rngs
 
@@ -64,8 +65,8 @@ def motion_edges(edges: np.ndarray, links: np.ndarray) -> np.ndarray:
     link even when its connection is lost (linked robots keep tabs on each other)."""
     if len(links) == 0:
         return edges
-    pairs = np.sort(links[:, :2].astype(np.int64), axis=1)
-    return np.unique(np.concatenate([edges, pairs]), axis=0)
+    both = np.concatenate([edges, links[:, :2].astype(np.int64)])
+    return unique_pairs(both, int(both.max()) + 1)
 
 
 def flood_flags(flags: np.ndarray, edges: np.ndarray, seed: int) -> np.ndarray:

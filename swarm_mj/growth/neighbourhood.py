@@ -174,7 +174,7 @@ def _unique_points(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return sp[new], order[new], inverse
 
 
-def _unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
+def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     """``np.unique(np.sort(e, axis=1), axis=0)`` for (K, 2) indices in 0..m-1, by int64
     keys ``i * m + j`` (same rows, same order, same dtype)."""
     a, b = e[:, 0].astype(np.int64), e[:, 1].astype(np.int64)
@@ -212,7 +212,7 @@ def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
     else:
         e = _line_edges(uniq)
     if len(e):
-        e = _unique_pairs(e, m)
+        e = unique_pairs(e, m)
         length = np.linalg.norm(uniq[e[:, 0]] - uniq[e[:, 1]], axis=1)
         e = e[length <= cutoff]
     if m == n:

@@ -7,10 +7,10 @@ import pytest
 from swarm_mj.controller.flock import directed_edges
 from swarm_mj.growth.neighbourhood import (
     Graph,
-    _unique_pairs,
     _unique_points,
     complete_graph,
     pruned_delaunay,
+    unique_pairs,
 )
 
 
@@ -56,7 +56,7 @@ def test_unique_points_matches_numpy(seed):
     assert np.array_equal(inv.reshape(-1), inv2)
     e = rng.integers(0, len(u), (50, 2)).astype(np.int32)
     ref = np.unique(np.sort(e, axis=1), axis=0)
-    got = _unique_pairs(e, len(u))
+    got = unique_pairs(e, len(u))
     assert got.dtype == ref.dtype and np.array_equal(got, ref)
 
 
