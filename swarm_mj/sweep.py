@@ -54,15 +54,19 @@ class SweepSummary:
     errors: int
     t_complete_median: float | None
     t_complete_iqr: tuple[float, float] | None
+    t_equilibrium_median: float | None
+    t_equilibrium_iqr: tuple[float, float] | None
     missing: tuple[int, ...]  # seeds with no result (a killed worker)
 
     def lines(self, name: str) -> list[str]:
         out = [f"{name}: {self.successes}/{self.n} successes (match and stop rule), "
                f"{self.matches}/{self.n} match, {self.errors} errors"]
-        if self.t_complete_median is not None:
-            lo, hi = self.t_complete_iqr
-            out.append(f"  t_complete_s: median {self.t_complete_median:.1f}, "
-                       f"IQR {lo:.1f}-{hi:.1f}")
+        for name, median, iqr in (
+            ("t_complete_s", self.t_complete_median, self.t_complete_iqr),
+            ("t_equilibrium_s", self.t_equilibrium_median, self.t_equilibrium_iqr),
+        ):
+            if median is not None:
+                out.append(f"  {name}: median {median:.1f}, IQR {iqr[0]:.1f}-{iqr[1]:.1f}")
         if self.missing:
             out.append(f"  no result for seeds {list(self.missing)}")
         return out
@@ -71,8 +75,12 @@ class SweepSummary:
 def summarise(results: dict[int, dict], seeds: Sequence[int]) -> SweepSummary:
     """Summarise per-seed metrics dicts (``results[seed]``) over ``seeds``."""
     got = [results[s] for s in seeds if s in results]
-    times = [m["t_complete_s"] for m in got if m.get("t_complete_s") is not None]
-    q = np.percentile(times, [25, 50, 75]) if times else None
+
+    def quartiles(key: str):
+        times = [m[key] for m in got if m.get(key) is not None]
+        return np.percentile(times, [25, 50, 75]) if times else None
+
+    q, qe = quartiles("t_complete_s"), quartiles("t_equilibrium_s")
     return SweepSummary(
         n=len(seeds),
         successes=sum(1 for m in got if m.get("completed") and m.get("phenotype") == "match"),
@@ -80,6 +88,8 @@ def summarise(results: dict[int, dict], seeds: Sequence[int]) -> SweepSummary:
         errors=sum(1 for m in got if "error" in m),
         t_complete_median=None if q is None else float(q[1]),
         t_complete_iqr=None if q is None else (float(q[0]), float(q[2])),
+        t_equilibrium_median=None if qe is None else float(qe[1]),
+        t_equilibrium_iqr=None if qe is None else (float(qe[0]), float(qe[2])),
         missing=tuple(s for s in seeds if s not in results),
     )
 
