@@ -272,6 +272,10 @@ def run_trial(
     scene = trial.scene_info()
     for ob in observers:
         ob.start(scene)
+    # sinks that only want the last frame get it once, after the loop: they cost no tick
+    at_end = [ob for ob in observers if getattr(ob, "last_frame_only", False)]
+    per_tick = [ob for ob in observers if ob not in at_end]
+    frame = None
     stop = cfg.stop
     t_complete = None
     t_equilibrium = None
@@ -296,11 +300,11 @@ def run_trial(
                 done = _still(history, k, window, stop.speed_threshold * hold)
                 if done:
                     t_equilibrium = t - hold
-            if observers:
+            if per_tick or (done and at_end):
                 frame = trial.frame(info)
                 if done:
                     frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
-                for ob in observers:
+                for ob in per_tick:
                     ob.record(frame)
             if progress is not None:
                 wall = time.perf_counter() - wall0
@@ -317,6 +321,11 @@ def run_trial(
         error = str(err)
     except KeyboardInterrupt:
         error = f"interrupted at t={trial.sim_time:.1f}s"
+    if at_end and info is not None:
+        if frame is None or frame.step != trial.step_index:
+            frame = trial.frame(info)
+        for ob in at_end:
+            ob.record(frame)
     wall = time.perf_counter() - wall0
     links = trial.growth.links()
     names = trial.genome.port_names

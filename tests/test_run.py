@@ -169,3 +169,18 @@ def test_an_interrupted_run_keeps_its_results_and_a_sweep_reruns_it(tmp_path, mo
     rerun = []
     run_sweep(FIG5, [0], tmp_path, ["stop.max_time=2"], workers=1, on_result=rerun.append)
     assert len(rerun) == 1 and "error" not in rerun[0]  # the failed seed ran again
+
+
+def test_the_final_picture_costs_no_frame_per_tick(tmp_path, monkeypatch):
+    from swarm_mj.observe.final_picture import FinalPictureObserver
+    from swarm_mj.simulation import Trial
+
+    calls = []
+    real_frame = Trial.frame
+    monkeypatch.setattr(Trial, "frame", lambda self, info: calls.append(1) or real_frame(
+        self, info))
+    pic = FinalPictureObserver(tmp_path / "final.png")
+    m = run_trial(load_experiment(FIG5, ["stop.max_time=2"]), 0, [pic])
+    assert len(calls) == 1  # the last frame only, not 20 ticks' worth
+    assert pic._last.step == 20 and m["sim_time_s"] == pytest.approx(2.0)
+    assert (tmp_path / "final.png").exists()

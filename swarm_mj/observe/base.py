@@ -95,7 +95,11 @@ class Frame:
 
 
 class Observer(Protocol):
-    """A sink. Implementations: rerun recording, 2D video, 3D video, final picture."""
+    """A sink. Implementations: rerun recording, 2D video, 3D video, final picture.
+
+    A sink with a true attribute ``last_frame_only`` gets one ``record`` call, with the
+    run's last frame, after the last tick (the run builds no frame per tick for it).
+    """
 
     def start(self, scene: SceneInfo) -> None: ...
 

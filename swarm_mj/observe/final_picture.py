@@ -1,7 +1,8 @@
 """``FinalPictureObserver``: ``final.png``, the last frame drawn like the 2D video.
 
-Always attached. ``record`` only keeps a reference to the frame (O(1), no copy, no
-drawing): with rerun off and no video, a run pays nothing per tick for observation.
+Always attached. It asks for the last frame only (``last_frame_only``): the run hands it
+that one frame after its last tick, so with rerun off and no video a run builds no frame
+per tick and pays nothing per tick for observation.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ class FinalPictureObserver:
         path: the .png to write (parent folders are made).
         size: (width, height) in pixels, rounded down to even numbers.
     """
+
+    last_frame_only = True
 
     def __init__(self, path: str | Path, size: tuple[int, int] = (1000, 1000)):
         self.path = Path(path)
