@@ -26,7 +26,7 @@ import numpy as np
 from swarm_mj import __version__
 from swarm_mj.config import ExperimentConfig
 from swarm_mj.controller import DriveParams, FlockController, MotionParams, Sensing
-from swarm_mj.errors import RunError
+from swarm_mj.errors import RunError, UserError
 from swarm_mj.growth import (
     OPEN,
     Growth,
@@ -111,26 +111,15 @@ class Trial:
     """A configured flock, ready to tick. Build with an experiment config and a seed."""
 
     def __init__(self, cfg: ExperimentConfig, seed: int):
-        from swarm_mj.world import World, WorldConfig
-
         self.cfg, self.seed = cfg, seed
         rngs = trial_rngs(seed)
         w, m, mo = cfg.world, cfg.medium, cfg.motion
         self.genome = load_genome(cfg.genome_ref(), dict(cfg.genome.params))
         self.target = target_structure(self.genome)
-        self.world = World(
-            WorldConfig(
-                n_robots=w.n_robots,
-                fidelity=w.fidelity,
-                arena_size=tuple(w.arena_size),
-                walls=w.walls,
-                obstacles=tuple(w.obstacles),
-                placement_size=tuple(w.placement_size) or None,
-                ir_range=w.ir_range,
-                control_period=w.control_period,
-            ),
-            rngs["placement"],
-        )
+        try:
+            self.world = self._build_world(rngs["placement"])
+        except UserError as err:  # name the experiment file, not "config"
+            raise UserError(cfg.source, err.where, err.found, err.expected) from None
         self.n = w.n_robots
         self.medium = Medium(rngs["medium"], loss=m.loss, latency=m.latency,
                              duplicate=m.duplicate)
@@ -159,6 +148,25 @@ class Trial:
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
+
+    def _build_world(self, rng: np.random.Generator):
+        """The MuJoCo world of the config's ``[world]`` section."""
+        from swarm_mj.world import World, WorldConfig  # imports MuJoCo
+
+        w = self.cfg.world
+        return World(
+            WorldConfig(
+                n_robots=w.n_robots,
+                fidelity=w.fidelity,
+                arena_size=tuple(w.arena_size),
+                walls=w.walls,
+                obstacles=tuple(w.obstacles),
+                placement_size=tuple(w.placement_size) or None,
+                ir_range=w.ir_range,
+                control_period=w.control_period,
+            ),
+            rng,
+        )
 
     @property
     def sim_time(self) -> float:

@@ -73,7 +73,7 @@ def test_set_overrides_reach_the_run(tmp_path):
     [
         (["--set", "motion.k_atx=1"], "motion.k_atx: found an unknown key"),
         (["--set", "world.n_robots=many"], "world.n_robots: found 'many' (str)"),
-        (["--set", "world.n_robots=5000"], "world.n_robots"),  # cannot fit in the arena
+        (["--set", "world.n_robots=5000"], "fig5_creature.toml: world.n_robots"),  # no room
         (["--seed", "-1"], "--seed"),
         (["--rerun", "sideways"], "--rerun"),
     ],
