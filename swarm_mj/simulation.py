@@ -114,7 +114,7 @@ class Trial:
         self.cfg, self.seed = cfg, seed
         rngs = trial_rngs(seed)
         w, m, mo = cfg.world, cfg.medium, cfg.motion
-        self.genome = load_genome(cfg.genome_ref(), dict(cfg.genome.params))
+        self.genome = self._load_genome()
         self.target = target_structure(self.genome)
         try:
             self.world = self._build_world(rngs["placement"])
@@ -148,6 +148,18 @@ class Trial:
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
+
+    def _load_genome(self):
+        """The genome of the ``[genome]`` section; its errors name the experiment's keys."""
+        cfg = self.cfg
+        try:
+            return load_genome(cfg.genome_ref(), dict(cfg.genome.params))
+        except UserError as err:  # load_genome speaks of the grow command's arguments
+            key = {"--param": "genome.params", "--genome": "genome.preset"}.get(err.source)
+            if key is None:
+                raise  # an error inside the genome file: it names that file
+            where = f"{key}.{err.where}" if err.where else key
+            raise UserError(cfg.source, where, err.found, err.expected) from None
 
     def _build_world(self, rng: np.random.Generator):
         """The MuJoCo world of the config's ``[world]`` section."""

@@ -74,6 +74,8 @@ def test_set_overrides_reach_the_run(tmp_path):
         (["--set", "motion.k_atx=1"], "motion.k_atx: found an unknown key"),
         (["--set", "world.n_robots=many"], "world.n_robots: found 'many' (str)"),
         (["--set", "world.n_robots=5000"], "fig5_creature.toml: world.n_robots"),  # no room
+        (["--set", "genome.params.zz=3"], "fig5_creature.toml: genome.params.zz: found"),
+        (["--set", "genome.preset=blob"], "fig5_creature.toml: genome.preset: found 'blob'"),
         (["--seed", "-1"], "--seed"),
         (["--rerun", "sideways"], "--rerun"),
     ],
