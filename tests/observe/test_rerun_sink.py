@@ -13,19 +13,7 @@ from swarm_mj.observe.rerun_sink import RerunObserver, robot_labels
 
 rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
-
-
-def rows_of(path, entity: str) -> list[dict]:
-    """Every logged row of ``entity`` as {column: value}, over all chunks, by step."""
-    rows = []
-    for chunk in RrdReader(path).stream():
-        if chunk.entity_path != entity:
-            continue
-        batch = chunk.to_record_batch()
-        cols = {n: batch.column(n) for n in batch.schema.names if n != "log_time"}
-        for k in range(batch.num_rows):
-            rows.append({n: c[k].as_py() for n, c in cols.items()})
-    return sorted(rows, key=lambda r: r.get("step", -1))
+from rrd_rows import rows_of  # noqa: E402
 
 
 def last_row(path, entity: str) -> dict:

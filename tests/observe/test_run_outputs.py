@@ -25,7 +25,7 @@ from swarm_mj.observe._video import expected_frame_count
 from swarm_mj.observe.base import ACCEPTING
 
 rr = pytest.importorskip("rerun")
-from rerun.chunk import RrdReader  # noqa: E402
+from rrd_rows import rows_of  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 EXPERIMENT = ROOT / "experiments" / "fig5_creature.toml"
@@ -75,19 +75,6 @@ def bare(tmp_path_factory):
 
 
 # ------------------------------------------------------------------ helpers
-def rows_of(path: Path, entity: str) -> list[dict]:
-    """Every logged row of ``entity`` as {column: value}, over all chunks, by step."""
-    rows = []
-    for chunk in RrdReader(path).stream():
-        if chunk.entity_path != entity:
-            continue
-        batch = chunk.to_record_batch()
-        cols = {n: batch.column(n) for n in batch.schema.names if n != "log_time"}
-        for k in range(batch.num_rows):
-            rows.append({n: c[k].as_py() for n, c in cols.items()})
-    return sorted(rows, key=lambda r: r.get("step", -1))
-
-
 def static_text(path: Path, entity: str) -> str:
     (row,) = rows_of(path, entity)
     (text,) = row["TextDocument:text"]
