@@ -168,6 +168,54 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray) -> mujoco.MjSpec:
     wb.add_camera(name="top", pos=[0, 0, z], quat=[1, 0, 0, 0], fovy=fovy)
     spec.stat.center = [0, 0, 0]
     spec.stat.extent = span
-    for i, (x, y, yaw) in enumerate(poses):
-        robot.add_robot(spec, i, float(x), float(y), float(yaw), cfg.fidelity, cfg.ir_range)
+    add_robots(spec, poses, cfg.fidelity, cfg.ir_range)
+    spec.memory = memory_bytes(len(poses), cfg.fidelity)
     return spec
+
+
+def memory_bytes(n: int, fidelity: str) -> int:
+    """The size of MjData's arena (``<size memory=...>``) for ``n`` robots.
+
+    Measured (``data.maxuse_arena`` after 20 ticks of random driving, sparse and packed
+    scenes, docs/performance.md "10,000 robots"): the high-water mark is MuJoCo's broad
+    phase, ~4 bytes x nbody^2 (its pair buffer is sized for every body pair), plus
+    < 2 KiB per body for contacts and constraints. MuJoCo's default grows faster still
+    (509 MiB at N = 1000, "Could not allocate memory" at 10,000). Here: 5 nbody^2 +
+    16 KiB nbody + 32 MiB; planar 10,000 robots ~0.7 GiB, wheeled (3 bodies each) ~4.7 GiB
+    (virtual: only what a step uses is touched)."""
+    nbody = n * (1 if fidelity == "planar" else 3) + 5  # + world and 4 wall bodies
+    return 5 * nbody * nbody + 16 * 1024 * nbody + 32 * 1024 * 1024
+
+
+def chunk_size(n: int) -> int:
+    """Robots per sub-spec in :func:`add_robots` (about sqrt(12 N), at least 64)."""
+    return max(64, int(math.sqrt(12 * n)))
+
+
+def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: float,
+               chunk: int | None = None) -> None:
+    """Add robot i at ``poses[i]`` (named ``r<i>_...``) to ``spec``, in index order.
+
+    Every ``add_body``/``add_geom``/``add_site``/``add_joint`` of an ``MjSpec`` rebuilds the
+    spec's element lists (``mjCModel::MakeTreeLists``, a walk of the whole tree), so adding
+    robot after robot to one spec is O(N^2): 1.2 s for 1000 robots, 178 s for 10,000. Here
+    the robots are built in sub-specs of ``chunk`` robots (names ``<i>_...``), each attached
+    to ``spec`` with the prefix ``r`` through an identity frame; an attach costs O(size of
+    ``spec``), so the total is ~N^1.5 with a small constant (10,000 robots: ~5 s). The
+    compiled model is byte-for-byte the one built robot by robot: same elements, names,
+    order and values (tests/world/test_build.py)."""
+    n = len(poses)
+    chunk = chunk_size(n) if chunk is None else chunk
+    if n <= chunk:
+        for i, (x, y, yaw) in enumerate(poses):
+            robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range)
+        return
+    for start in range(0, n, chunk):
+        sub = mujoco.MjSpec()
+        sub.compiler.degree = False
+        sub.default.name = f"obots{start}"  # attached as the empty class "robots<start>"
+        for i in range(start, min(n, start + chunk)):
+            x, y, yaw = poses[i]
+            robot.add_robot(sub, i, float(x), float(y), float(yaw), fidelity, ir_range,
+                            prefix=f"{i}_")
+        spec.attach(sub, prefix="r", frame=spec.worldbody.add_frame())

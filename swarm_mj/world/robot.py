@@ -98,8 +98,12 @@ def add_robot(
     yaw: float,
     fidelity: str,
     ir_range: float,
+    prefix: str | None = None,
 ) -> None:
     """Add robot ``index`` (names prefixed ``r<index>_``) to ``spec`` at pose (x, y, yaw).
+
+    ``prefix`` replaces the name prefix ``r<index>_`` (``arena.build_spec`` builds robots
+    in small specs named ``<index>_...`` and attaches them with the prefix ``r``).
 
     planar: the body carries slide x, slide y (world axes) and hinge yaw joints whose ``ref``
     is the placement, so ``qpos`` of the three joints is the absolute pose (x, y, yaw); three
@@ -107,7 +111,7 @@ def add_robot(
     wheeled: a free body at the placement with two hinge wheels ``left``/``right`` and
     velocity actuators on them (ctrl = wheel angular speed, rad/s).
     """
-    p = f"r{index}_"
+    p = f"r{index}_" if prefix is None else prefix
     R = ROBOT_RADIUS
     body = spec.worldbody.add_body(name=p + "robot", pos=[x, y, 0.0], quat=_quat_z(yaw))
     body.explicitinertial = True

@@ -40,7 +40,14 @@ class World:
         self.ir_angles = robot.IR_ANGLES.copy()
         self.initial_poses = place_robots(cfg, rng)
         self._spec = build_spec(cfg, self.initial_poses)
-        self.model = self._spec.compile()
+        # Compiling runs mj_forward once; its rangefinders (every ray against every geom,
+        # O(N^2)) would be half the compile time at N = 3000 and are never read.
+        flags = self._spec.option.disableflags
+        self._spec.option.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR
+        try:
+            self.model = self._spec.compile()
+        finally:
+            self._spec.option.disableflags = flags
         self.data = mujoco.MjData(self.model)
         m = self.model
         n = self.n
