@@ -187,35 +187,49 @@ def memory_bytes(n: int, fidelity: str) -> int:
     return 5 * nbody * nbody + 16 * 1024 * nbody + 32 * 1024 * 1024
 
 
-def chunk_size(n: int) -> int:
-    """Robots per sub-spec in :func:`add_robots` (about sqrt(12 N), at least 64)."""
-    return max(64, int(math.sqrt(12 * n)))
-
-
 def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: float,
-               chunk: int | None = None) -> None:
+               digits: int = 2, per_mid: int | None = None) -> None:
     """Add robot i at ``poses[i]`` (named ``r<i>_...``) to ``spec``, in index order.
 
     Every ``add_body``/``add_geom``/``add_site``/``add_joint`` of an ``MjSpec`` rebuilds the
     spec's element lists (``mjCModel::MakeTreeLists``, a walk of the whole tree), so adding
-    robot after robot to one spec is O(N^2): 1.2 s for 1000 robots, 178 s for 10,000. Here
-    the robots are built in sub-specs of ``chunk`` robots (names ``<i>_...``), each attached
-    to ``spec`` with the prefix ``r`` through an identity frame; an attach costs O(size of
-    ``spec``), so the total is ~N^1.5 with a small constant (10,000 robots: ~5 s). The
-    compiled model is byte-for-byte the one built robot by robot: same elements, names,
-    order and values (tests/world/test_build.py)."""
+    robot after robot to one spec is O(N^2): 1.2 s for 1000 robots, 178 s for 10,000; an
+    ``attach`` costs O(size of the target spec). So the robots are built in small specs
+    ("leaves") of L = 10**digits consecutive robots, L at a time: robots 0..L-1 named
+    ``<i>_...``, attached to ``spec`` with the prefix ``r``; the leaf of group g >= 1 (robots
+    gL..gL+L-1) named ``<i mod L, digits wide>_...``, attached with the prefix ``<g>`` to a
+    "mid" spec of ``per_mid`` (default ~sqrt(N/L)) consecutive groups, attached to ``spec``
+    with the prefix ``r``: names come out ``r<g><i mod L>_... = r<i>_...``. Each attach goes
+    through an identity frame. The compiled model is byte-for-byte the one built robot by
+    robot (same elements, names, order and values; tests/world/test_build.py); its MJCF
+    has one empty default class per leaf and mid (``r...obots<k>``)."""
     n = len(poses)
-    chunk = chunk_size(n) if chunk is None else chunk
-    if n <= chunk:
+    leaf = 10 ** digits
+    if n <= leaf:
         for i, (x, y, yaw) in enumerate(poses):
             robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range)
         return
-    for start in range(0, n, chunk):
+
+    def new_spec(default: str) -> mujoco.MjSpec:
         sub = mujoco.MjSpec()
         sub.compiler.degree = False
-        sub.default.name = f"obots{start}"  # attached as the empty class "robots<start>"
-        for i in range(start, min(n, start + chunk)):
+        sub.default.name = default  # unique: attached copies of "main" would clash in MJCF
+        return sub
+
+    def leaf_spec(start: int, names) -> mujoco.MjSpec:
+        sub = new_spec(f"obots{start}")
+        for i in range(start, min(n, start + leaf)):
             x, y, yaw = poses[i]
             robot.add_robot(sub, i, float(x), float(y), float(yaw), fidelity, ir_range,
-                            prefix=f"{i}_")
-        spec.attach(sub, prefix="r", frame=spec.worldbody.add_frame())
+                            prefix=names(i))
+        return sub
+
+    spec.attach(leaf_spec(0, lambda i: f"{i}_"), prefix="r", frame=spec.worldbody.add_frame())
+    ngroups = (n - 1) // leaf  # groups 1..ngroups
+    per_mid = per_mid or max(1, round(math.sqrt(ngroups)))
+    for g0 in range(1, ngroups + 1, per_mid):
+        mid = new_spec(f"obots_{g0}")
+        for g in range(g0, min(ngroups + 1, g0 + per_mid)):
+            sub = leaf_spec(g * leaf, lambda i: f"{i % leaf:0{digits}d}_")
+            mid.attach(sub, prefix=str(g), frame=mid.worldbody.add_frame())
+        spec.attach(mid, prefix="r", frame=spec.worldbody.add_frame())

@@ -1,4 +1,4 @@
-"""The chunked scene build (``arena.add_robots``) against robot-by-robot ``add_robot``."""
+"""The scene build in leaves and mids (``arena.add_robots``) vs robot by robot."""
 
 import os
 import tempfile
@@ -21,31 +21,32 @@ def _model_bytes(model: mujoco.MjModel) -> bytes:
         os.remove(path)
 
 
-def _spec(fidelity, poses, chunk):
+def _spec(fidelity, poses, how):
     cfg = WorldConfig(n_robots=len(poses), fidelity=fidelity, arena_size=(3.0, 3.0))
     spec = arena.build_spec(cfg, np.zeros((0, 3)))
-    if chunk == 0:  # the reference: one robot after another into the scene's spec
+    if how is None:  # the reference: one robot after another into the scene's spec
         for i, (x, y, yaw) in enumerate(poses):
             robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, cfg.ir_range)
     else:
-        arena.add_robots(spec, poses, fidelity, cfg.ir_range, chunk=chunk)
+        arena.add_robots(spec, poses, fidelity, cfg.ir_range, *how)
     return spec
 
 
 @pytest.mark.parametrize("fidelity", ["planar", "wheeled"])
-def test_chunked_build_compiles_to_the_same_model(fidelity):
-    cfg = WorldConfig(n_robots=50, fidelity=fidelity, arena_size=(3.0, 3.0))
+def test_leaf_build_compiles_to_the_same_model(fidelity):
+    cfg = WorldConfig(n_robots=57, fidelity=fidelity, arena_size=(3.0, 3.0))
     poses = arena.place_robots(cfg, np.random.default_rng(5))
-    ref = _model_bytes(_spec(fidelity, poses, 0).compile())
-    for chunk in (7, 50):
-        spec = _spec(fidelity, poses, chunk)
-        assert _model_bytes(spec.compile()) == ref, chunk
+    ref = _model_bytes(_spec(fidelity, poses, None).compile())
+    # leaves of 10 (robots 0-9, then groups 1..5 in mids of 1, 2 and 3 groups), one leaf
+    for how in ((1, 1), (1, 2), (1, None), (2, None)):
+        spec = _spec(fidelity, poses, how)
+        assert _model_bytes(spec.compile()) == ref, how
         # the generated MJCF still loads, and has the same elements
         m = mujoco.MjModel.from_xml_string(spec.to_xml())
         assert (m.nbody, m.ngeom, m.nsite, m.nsensor, m.nu) == (
-            50 * (1 if fidelity == "planar" else 3) + 5, *(
+            57 * (1 if fidelity == "planar" else 3) + 5, *(
                 getattr(spec.compile(), k) for k in ("ngeom", "nsite", "nsensor", "nu")))
-        assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "r49_ir7") >= 0
+        assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "r56_ir7") >= 0
 
 
 def test_memory_covers_the_measured_use():
