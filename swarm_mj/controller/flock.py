@@ -204,10 +204,11 @@ def spring_driven(in_structure: np.ndarray, flags: np.ndarray, p: MotionParams) 
     return np.asarray(in_structure, dtype=bool)
 
 
-def call_drift(rel: np.ndarray, unit_dist: np.ndarray, p: MotionParams) -> np.ndarray:
-    """Drift velocities (M, 2) towards the chosen connections at ``rel`` (M, 2)."""
-    safe = np.where(unit_dist > 0.0, unit_dist, 1.0)
-    return np.where((unit_dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
+def drift_towards(rel: np.ndarray, dist: np.ndarray, p: MotionParams) -> np.ndarray:
+    """Call drift velocities (M, 2), ``p.call_drift`` m/s towards the chosen connections at
+    ``rel`` (M, 2), robot frame, whose distances are ``dist`` (M,)."""
+    safe = np.where(dist > 0.0, dist, 1.0)
+    return np.where((dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
 
 
 def behaviour(
@@ -346,7 +347,7 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
         drift = np.zeros((1, 2))
         if lowest is not None and driven[0]:
             j = lowest
-            drift = call_drift(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
+            drift = drift_towards(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
     guide = view.centre[None]
     if p.call_guidance and lowest is not None:
         guide = view.rel[lowest:lowest + 1]
@@ -395,7 +396,7 @@ class FlockController:
                 drift = np.zeros((n, 2))
                 use = driven[who]
                 w, r = who[use], rows[use]
-                drift[w] = call_drift(rel[r], np.hypot(rel[r, 0], rel[r, 1]), p)
+                drift[w] = drift_towards(rel[r], np.hypot(rel[r, 0], rel[r, 1]), p)
             if p.call_guidance:
                 guide = centre_dir.copy()
                 guide[who] = rel[rows]
