@@ -280,7 +280,8 @@ def run_trial(
 
     A run that fails at run time (:class:`~swarm_mj.errors.RunError`, e.g. a physics
     blow-up) or is interrupted (Ctrl-C) ends there: its metrics say so under ``"error"``
-    and the observers are still closed, so that what they recorded is kept.
+    and the observers are still closed, so that what they recorded is kept; an
+    interruption also sets ``"interrupted": true``.
 
     Stop rule: no new link can be made (:meth:`Trial.settled`) and every robot slower
     than ``stop.speed_threshold`` for ``stop.hold_time``, the speed being measured as the
@@ -307,6 +308,7 @@ def run_trial(
     next_report = 0.0
     info = None
     error = None
+    interrupted = False
     try:
         while trial.sim_time < stop.max_time - 1e-9:
             info = trial.tick()
@@ -341,6 +343,7 @@ def run_trial(
         error = str(err)
     except KeyboardInterrupt:
         error = f"interrupted at t={trial.sim_time:.1f}s"
+        interrupted = True
     if at_end and info is not None:
         if frame is None or frame.step != trial.step_index:
             frame = trial.frame(info)
@@ -367,6 +370,8 @@ def run_trial(
     }
     if error is not None:
         metrics["error"] = error
+    if interrupted:
+        metrics["interrupted"] = True
     for ob in observers:
         ob.close(metrics)
     return metrics

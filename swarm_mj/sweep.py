@@ -122,6 +122,8 @@ def run_sweep(
     if workers <= 1:
         for seed in todo:
             results[seed] = _trial(experiment, list(overrides), seed, str(out))
+            if results[seed].get("interrupted"):
+                raise KeyboardInterrupt  # Ctrl-C stops the sweep, not just this trial
             if on_result:
                 on_result(results[seed])
         return results

@@ -164,9 +164,11 @@ def test_an_interrupted_run_keeps_its_results_and_a_sweep_reruns_it(tmp_path, mo
         real_step(self, wheels)
 
     monkeypatch.setattr(World, "step", interrupted_step)
-    results = run_sweep(FIG5, [0], tmp_path, ["stop.max_time=2"], workers=1)
-    assert results[0]["error"].startswith("interrupted at t=1.0")
-    assert json.loads((tmp_path / "seed0" / "metrics.json").read_text())["error"]
+    with pytest.raises(KeyboardInterrupt):  # the sweep stops at the interrupted trial
+        run_sweep(FIG5, [0, 1], tmp_path, ["stop.max_time=2"], workers=1)
+    kept = json.loads((tmp_path / "seed0" / "metrics.json").read_text())
+    assert kept["error"].startswith("interrupted at t=1.0") and kept["interrupted"]
+    assert not (tmp_path / "seed1").exists()
     monkeypatch.setattr(World, "step", real_step)
     rerun = []
     run_sweep(FIG5, [0], tmp_path, ["stop.max_time=2"], workers=1, on_result=rerun.append)
