@@ -42,7 +42,6 @@ class Key:
 
 
 REQUIRED = object()
-POS = 0.0
 
 SCHEMA: dict[str, dict[str, Key]] = {
     "experiment": {

@@ -28,8 +28,3 @@ def trial_rngs(seed: int) -> dict[str, np.random.Generator]:
     pairs = zip(STREAMS, children, strict=True)
     return {name: np.random.Generator(np.random.PCG64(c)) for name, c in pairs}
 
-
-def trial_seeds(base_seed: int, n_trials: int) -> list[int]:
-    """Seeds for ``n_trials`` independent trials of a sweep, derived from ``base_seed``."""
-    ss = np.random.SeedSequence(check_seed(base_seed))
-    return [int(c.generate_state(1, dtype=np.uint32)[0]) for c in ss.spawn(n_trials)]

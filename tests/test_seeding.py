@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.errors import UserError
-from swarm_mj.seeding import STREAMS, trial_rngs, trial_seeds
+from swarm_mj.seeding import STREAMS, trial_rngs
 
 
 def test_same_seed_same_streams_and_streams_differ():
@@ -20,7 +20,3 @@ def test_bad_seed_is_a_user_error(bad):
     with pytest.raises(UserError):
         trial_rngs(bad)
 
-
-def test_trial_seeds_are_distinct_and_reproducible():
-    assert trial_seeds(0, 50) == trial_seeds(0, 50)
-    assert len(set(trial_seeds(0, 50))) == 50
