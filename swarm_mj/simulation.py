@@ -44,6 +44,7 @@ from swarm_mj.growth import (
     target_structure,
 )
 from swarm_mj.growth.neighbourhood import unique_pairs
+from swarm_mj.growth.retriangulate import DelaunayCache
 from swarm_mj.noise import SensorNoise, Tracker
 from swarm_mj.observe.base import Frame, Observer, SceneInfo
 from swarm_mj.seeding import trial_rngs
@@ -197,6 +198,7 @@ class Trial:
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
+        self._triangulation = DelaunayCache()  # last tick's, repaired by flips
 
     def _load_genome(self):
         """The genome of the ``[genome]`` section; its errors name the experiment's keys."""
@@ -263,7 +265,8 @@ class Trial:
         struck = strike(faults, self.sim_time, g, world) if faults.enabled else []
         poses = self.tracker.seen(self.sim_time, world.poses)
         ir = self.sensor_noise.ir(world.ir_ranges(), world.ir_range)
-        graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff)
+        graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff,
+                                cache=self._triangulation)
         edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
         g.step(graph)
         links = g.links()

@@ -20,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
+from swarm_mj.growth.retriangulate import DelaunayCache
+
 
 class Graph:
     """Undirected graph over ``n`` agents (see the module docstring for the arrays)."""
@@ -36,6 +38,19 @@ class Graph:
             # unique rows, lexicographic: one int64 key per row (i * n + j), 1-D unique
             key = _unique_ints(lo * self.n + hi)
             e = np.stack([key // self.n, key % self.n], axis=1)
+        self._csr(e)
+
+    @classmethod
+    def _of_sorted_keys(cls, n: int, key: np.ndarray) -> Graph:
+        """The graph of the edges with sorted, distinct keys ``i * n + j`` (i < j): what
+        ``Graph(n, edges)`` gives, without sorting them again."""
+        g = cls.__new__(cls)
+        g.n = int(n)
+        g._csr(np.stack([key // g.n, key % g.n], axis=1))
+        return g
+
+    def _csr(self, e: np.ndarray) -> None:
+        """Set ``edges`` from sorted distinct rows i < j, (E, 2), and the CSR arrays."""
         self.edges = e.astype(np.int32).reshape(-1, 2)
         src = np.concatenate([self.edges[:, 0], self.edges[:, 1]])
         dst = np.concatenate([self.edges[:, 1], self.edges[:, 0]])
@@ -182,12 +197,17 @@ def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     return np.stack([key // m, key % m], axis=1).astype(e.dtype)
 
 
-def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
+def pruned_delaunay(points: np.ndarray, cutoff: float,
+                    cache: DelaunayCache | None = None) -> Graph:
     """Delaunay triangulation of ``points`` without the edges longer than ``cutoff``.
 
     Args:
         points: ``(N, 2)`` float positions.
         cutoff: the maximum connection length ``D`` (edges with length ``<= cutoff`` stay).
+        cache: last call's triangulation (of the same agents, moved), repaired by edge flips
+            instead of calling Qhull when it can be proved to be the Delaunay triangulation
+            of ``points`` (:mod:`swarm_mj.growth.retriangulate`); updated in place. The
+            graph is the same with or without it.
 
     Returns:
         The :class:`Graph` of connections. N = 0, 1, 2, collinear and coincident points are
@@ -197,12 +217,21 @@ def pruned_delaunay(points: np.ndarray, cutoff: float) -> Graph:
     n = len(pts)
     if n < 2:
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
+    if cache is not None and cache.update(pts):
+        cache.reused += 1
+        key = cache.edge_keys()
+        e = np.stack([key // n, key % n], axis=1)
+        length = np.linalg.norm(pts[e[:, 0]] - pts[e[:, 1]], axis=1)
+        return Graph._of_sorted_keys(n, key[length <= cutoff])
     uniq, first, inverse = _unique_points(pts)
     m = len(uniq)
     if m >= 3:
         try:
             tri = Delaunay(uniq)
             s = tri.simplices
+            if cache is not None and m == n and not len(tri.coplanar):
+                cache.load(pts, first[s], tri.neighbors)
+                cache.rebuilt += 1
             e = np.concatenate([s[:, [0, 1]], s[:, [1, 2]], s[:, [0, 2]]])
             if len(tri.coplanar):
                 # points Qhull merged into a nearby vertex: connect them to that vertex
