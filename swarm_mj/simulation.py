@@ -65,9 +65,11 @@ def linked_edges(edges: np.ndarray, links: np.ndarray, n: int) -> np.ndarray:
     if len(edges) == 0 or len(links) == 0:
         return np.zeros(len(edges), dtype=bool)
     a, b = links[:, 0].astype(np.int64), links[:, 1].astype(np.int64)
-    link_keys = np.minimum(a, b) * n + np.maximum(a, b)
+    link_keys = np.sort(np.minimum(a, b) * n + np.maximum(a, b))
     edge_keys = edges[:, 0].astype(np.int64) * n + edges[:, 1]
-    return np.isin(edge_keys, link_keys)
+    # = np.isin(edge_keys, link_keys), by binary search in the (few) sorted link keys
+    k = np.minimum(np.searchsorted(link_keys, edge_keys), len(link_keys) - 1)
+    return link_keys[k] == edge_keys
 
 
 def closing_pull_pairs(edges: np.ndarray, inside: np.ndarray, in_state: np.ndarray,
@@ -100,7 +102,20 @@ def motion_edges(edges: np.ndarray, links: np.ndarray) -> np.ndarray:
     if len(links) == 0:
         return edges
     both = np.concatenate([edges, links[:, :2].astype(np.int64)])
-    return unique_pairs(both, int(both.max()) + 1)
+    m = int(both.max()) + 1
+    e = np.asarray(edges)
+    if len(e) > 1 and e.dtype == np.int64 and e.ndim == 2:
+        key = e[:, 0] * m + e[:, 1]
+        if bool(np.all(e[:, 0] < e[:, 1])) and bool(np.all(key[1:] > key[:-1])):
+            # sorted distinct rows i < j (the graph's connections): insert the links that
+            # are not among them; the same rows as unique_pairs(both, m)
+            a, b = both[len(e):, 0], both[len(e):, 1]
+            extra = np.unique(np.minimum(a, b) * m + np.maximum(a, b))
+            pos = np.searchsorted(key, extra)
+            hit = key[np.minimum(pos, len(key) - 1)] == extra
+            key = np.insert(key, pos[~hit], extra[~hit])
+            return np.stack([key // m, key % m], axis=1)
+    return unique_pairs(both, m)
 
 
 def flood_flags(flags: np.ndarray, edges: np.ndarray, seed: int) -> np.ndarray:
@@ -249,13 +264,14 @@ class Trial:
         if self.faults.enabled and (self.faults.to_come or g.repair_pending()):
             return False  # a fault is still to come, or its repair is under way
         live = ~g.silent[:, None]
-        recruiters = np.any((g.out_state == OPEN) & inside[:, None] & live, axis=0)
+        # = np.any((g.out_state == OPEN) & inside[:, None] & live, axis=0), on the few rows
+        recruiters = np.any(g.out_state[inside & ~g.silent] == OPEN, axis=0)
         acceptors = np.any((g.in_state == OPEN) & ~inside[:, None] & live, axis=0)
         # a closing port type links two robots of the structure (swarm_mj.growth.closing)
         closing = np.zeros(len(acceptors), dtype=bool)
         closing[list(self.genome.closing)] = True
         acceptors = np.where(
-            closing, np.any((g.in_state == OPEN) & inside[:, None] & live, axis=0),
+            closing, np.any(g.in_state[inside & ~g.silent] == OPEN, axis=0),
             acceptors & ~closing)
         return self._phenotype == "match" or not bool(np.any(recruiters & acceptors))
 

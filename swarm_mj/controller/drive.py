@@ -38,11 +38,10 @@ def unicycle_to_wheels(v: np.ndarray, omega: np.ndarray, p: DriveParams) -> np.n
     """Forward speed ``v`` (m/s) and yaw rate ``omega`` (rad/s), both (N,), to wheel
     speeds (N, 2) ``[left, right]`` in rad/s, scaled down together to the wheel limit."""
     half = 0.5 * p.axle_track
-    wheels = np.stack([(v - omega * half) / p.wheel_radius, (v + omega * half) / p.wheel_radius],
-                      axis=-1)
-    peak = np.max(np.abs(wheels), axis=-1, keepdims=True)
+    left, right = (v - omega * half) / p.wheel_radius, (v + omega * half) / p.wheel_radius
+    peak = np.maximum(np.abs(left), np.abs(right))  # = np.max over the pair, NaN included
     scale = np.where(peak > p.max_wheel_speed, p.max_wheel_speed / np.maximum(peak, 1e-300), 1.0)
-    return wheels * scale
+    return np.stack([left * scale, right * scale], axis=-1)
 
 
 def velocity_to_unicycle(

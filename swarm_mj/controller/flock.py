@@ -189,6 +189,12 @@ def to_robot_frame(vec: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
 
 
+def _rotate_into(vec: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """:func:`to_robot_frame` with the headings' cosines and sines (M,) given."""
+    return np.stack([cos * vec[:, 0] + sin * vec[:, 1], -sin * vec[:, 0] + cos * vec[:, 1]],
+                    axis=-1)
+
+
 def spring_terms(
     rel: np.ndarray,
     self_in: np.ndarray,
@@ -272,9 +278,14 @@ def behaviour(
     if guide_dir is None:
         guide_dir = centre_dir
     dt = p.control_period
-    seen = ir < p.ir_range
-    front_seen = np.any(seen & p.front, axis=1)
-    right_dist = np.min(np.where(p.right, ir, np.inf), axis=1)
+    # reductions over the few sensor columns, column by column (numpy's reductions along
+    # a short last axis are slow): the same booleans and minima
+    front_seen = np.zeros(len(ir), dtype=bool)
+    for col in np.flatnonzero(p.front):
+        front_seen |= ir[:, col] < p.ir_range
+    right_dist = np.full(len(ir), np.inf)
+    for col in np.flatnonzero(p.right):
+        right_dist = np.minimum(right_dist, ir[:, col])
     right_seen = right_dist < p.ir_range
 
     # search state machine, for robots that are not spring driven
@@ -327,8 +338,10 @@ def behaviour(
     w_follow = np.where(front_seen, turn, np.where(right_seen, w_track, -0.5 * turn))
 
     homing = (new_mode == HOME) | (new_mode == LEAVE)
-    v = np.select([driven, homing, new_mode == FOLLOW], [v_spring, v_home, v_follow], 0.0)
-    w = np.select([driven, homing, new_mode == FOLLOW], [w_spring, w_home, w_follow], 0.0)
+    following = new_mode == FOLLOW
+    # np.select([driven, homing, following], ..., 0.0): the first that holds
+    v = np.where(driven, v_spring, np.where(homing, v_home, np.where(following, v_follow, 0.0)))
+    w = np.where(driven, w_spring, np.where(homing, w_home, np.where(following, w_follow, 0.0)))
     wheels = unicycle_to_wheels(v, w, p.drive)
     return wheels, new_mode.astype(np.int8), new_timer, new_patience
 
@@ -428,7 +441,8 @@ class FlockController:
         p, n = self.params, self.n
         owner, other, eidx = directed_edges(s.edges, n)
         yaw = s.poses[:, 2]
-        rel = to_robot_frame(s.poses[other, :2] - s.poses[owner, :2], yaw[owner])
+        cos, sin = np.cos(yaw), np.sin(yaw)  # once per robot: the values to_robot_frame takes
+        rel = _rotate_into(s.poses[other, :2] - s.poses[owner, :2], cos[owner], sin[owner])
         terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
         # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)
         force = np.stack([np.bincount(owner, terms[:, 0], minlength=n),
@@ -441,7 +455,7 @@ class FlockController:
             bt = bend_terms(*rel_of, weight, p.k_bend)
             force = force + np.stack([np.bincount(who, bt[:, 0], minlength=n),
                                       np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
-        centre_dir = to_robot_frame(s.centre[None, :] - s.poses[:, :2], yaw)
+        centre_dir = _rotate_into(s.centre[None, :] - s.poses[:, :2], cos, sin)
         driven = spring_driven(s.in_structure, s.flags, p)
         drift = guide = None
         if s.calls is not None:
@@ -457,7 +471,7 @@ class FlockController:
         wheels, self.mode, self.timer, self.patience = behaviour(
             force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
             self.patience, guide)
-        c, si = np.cos(yaw), np.sin(yaw)
+        c, si = cos, sin
         world_force = np.stack([c * force[:, 0] - si * force[:, 1],
                                 si * force[:, 0] + c * force[:, 1]], axis=-1)
         return wheels, world_force
@@ -468,11 +482,19 @@ class FlockController:
         if len(owner) == 0:
             return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         key = s.calls[other]
-        starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        new = np.empty(len(owner), dtype=bool)
+        new[0] = True
+        np.not_equal(owner[1:], owner[:-1], out=new[1:])
+        starts = np.flatnonzero(new)
         lowest = np.minimum.reduceat(key, starts)
-        lowest_of_row = np.repeat(lowest, np.diff(np.r_[starts, len(owner)]))
+        lowest_of_row = np.repeat(lowest, np.diff(np.append(starts, len(owner))))
         rows = np.flatnonzero(key == lowest_of_row)
-        firsts = rows[np.unique(owner[rows], return_index=True)[1]]
+        # the first row of each owner among them (owner is sorted): np.unique's return_index
+        ow = owner[rows]
+        first = np.empty(len(rows), dtype=bool)
+        first[:1] = True
+        np.not_equal(ow[1:], ow[:-1], out=first[1:])
+        firsts = rows[first]
         who = owner[firsts]
         use = ~s.in_structure[who] & (key[firsts] < s.calls[who])
         return who[use], firsts[use]

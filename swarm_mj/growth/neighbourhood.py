@@ -197,6 +197,17 @@ def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     return np.stack([key // m, key % m], axis=1).astype(e.dtype)
 
 
+#: Below this many agents ``pruned_delaunay`` ignores its cache (measured: at 100 agents the
+#: flips' fixed cost of numpy calls is no less than Qhull's ~0.2 ms; at 300 the flips win).
+CACHE_MIN_AGENTS = 200
+
+
+def _length(d: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(d, axis=1)`` of (E, 2) vectors, the same values (the sum of the
+    two squares, then its square root) without numpy's slow reduction over a short axis."""
+    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+
+
 def pruned_delaunay(points: np.ndarray, cutoff: float,
                     cache: DelaunayCache | None = None) -> Graph:
     """Delaunay triangulation of ``points`` without the edges longer than ``cutoff``.
@@ -217,12 +228,13 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
     n = len(pts)
     if n < 2:
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
+    if cache is not None and n < CACHE_MIN_AGENTS:
+        cache = None  # Qhull is as quick as the flips for so few
     if cache is not None and cache.update(pts):
         cache.reused += 1
         key = cache.edge_keys()
-        e = np.stack([key // n, key % n], axis=1)
-        length = np.linalg.norm(pts[e[:, 0]] - pts[e[:, 1]], axis=1)
-        return Graph._of_sorted_keys(n, key[length <= cutoff])
+        d = pts[key // n] - pts[key % n]
+        return Graph._of_sorted_keys(n, key[_length(d) <= cutoff])
     uniq, first, inverse = _unique_points(pts)
     m = len(uniq)
     if m >= 3:
@@ -242,8 +254,7 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
         e = _line_edges(uniq)
     if len(e):
         e = unique_pairs(e, m)
-        length = np.linalg.norm(uniq[e[:, 0]] - uniq[e[:, 1]], axis=1)
-        e = e[length <= cutoff]
+        e = e[_length(uniq[e[:, 0]] - uniq[e[:, 1]]) <= cutoff]
     if m == n:
         # unique() sorted the points; map back to the caller's indices
         return Graph(n, first[e] if len(e) else e)

@@ -144,7 +144,7 @@ class DelaunayCache:
         n = self.n
         tri, nbr, opp = self.tri, self.nbr, self.opp
         tf, nf, of = tri.reshape(-1), nbr.reshape(-1), opp.reshape(-1)  # flat views
-        scale = max(1.0, float(np.max(np.abs(pts))))
+        scale = max(1.0, float(pts.max()), -float(pts.min()))
         tol_o = _TOL * scale * scale
         ext = np.concatenate([pts, np.zeros((1, 2))])  # row N: the vertex at infinity
         nt = len(tri)

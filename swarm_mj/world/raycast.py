@@ -28,16 +28,15 @@ def _ray_circle(o, d, c, r):
     """Distance along unit rays (o, d) to circles (c, r): smallest root >= 0, or inf.
 
     Matches MuJoCo's ray-vs-cylinder side test: from inside a circle it returns the exit."""
-    f = o - c
-    b = np.einsum("...i,...i->...", f, d)
-    cc = np.einsum("...i,...i->...", f, f) - r * r
-    disc = b * b - cc
+    fx, fy = o[..., 0] - c[..., 0], o[..., 1] - c[..., 1]
+    b = fx * d[..., 0] + fy * d[..., 1]
+    cc = (fx * fx + fy * fy) - r * r
     with np.errstate(invalid="ignore"):
-        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        sq = np.sqrt(b * b - cc)  # NaN where the ray's line misses the circle
     t0 = -b - sq
     t1 = -b + sq
-    t = np.where(t0 >= 0, t0, np.where(t1 >= 0, t1, np.inf))
-    return np.where(np.isnan(t), np.inf, t)
+    # NaN compares false: a miss (and only a miss) ends at inf
+    return np.where(t0 >= 0, t0, np.where(t1 >= 0, t1, np.inf))
 
 
 def _ray_rect(o, d, lo, hi):
@@ -53,8 +52,8 @@ def _ray_rect(o, d, lo, hi):
     inside = (o >= lo) & (o <= hi)
     tmin = np.where(par, np.where(inside, -np.inf, np.inf), tmin)
     tmax = np.where(par, np.where(inside, np.inf, -np.inf), tmax)
-    t_enter = np.max(tmin, axis=-1)
-    t_exit = np.min(tmax, axis=-1)
+    t_enter = np.maximum(tmin[..., 0], tmin[..., 1])  # = max / min over the two slabs
+    t_exit = np.minimum(tmax[..., 0], tmax[..., 1])
     hit = t_enter <= t_exit
     t = np.where(t_enter >= 0, t_enter, np.where(t_exit >= 0, t_exit, np.inf))
     return np.where(hit, t, np.inf)
@@ -88,7 +87,8 @@ def cast(
     origins = np.asarray(origins, dtype=float)
     n, s = origins.shape[:2]
     d = np.asarray(dirs, dtype=float)
-    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    # = d / np.linalg.norm(d, axis=-1, keepdims=True), without a reduction over the last axis
+    d = d / np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1])[..., None]
     out = np.full((n, s), np.inf)
     if n == 0:
         return out.reshape(0, s)
@@ -123,7 +123,11 @@ def cast(
             t = _ray_circle(o_flat[ray], d_flat[ray], circles[shape, :2], circles[shape, 2])
             np.minimum.at(flat, ray, t)
     if n > 1:
-        pairs = cKDTree(centres).query_pairs(reach + max_range + radius, output_type="ndarray")
+        # every pair closer than this, and maybe some at that distance to rounding (tree
+        # shapes differ there): a ray from within ``reach`` of a centre cannot come within
+        # ``max_range`` of a circle that far away, so those change no reading
+        tree = cKDTree(centres, balanced_tree=False, compact_nodes=False)  # quicker to build
+        pairs = tree.query_pairs(reach + max_range + radius, output_type="ndarray")
         if len(pairs):
             src = np.concatenate([pairs[:, 0], pairs[:, 1]])
             dst = np.concatenate([pairs[:, 1], pairs[:, 0]])

@@ -80,3 +80,12 @@ def test_directed_edges_matches_lexsort():
     order = np.lexsort((t, o))
     assert np.array_equal(owner, o[order]) and np.array_equal(other, t[order])
     assert np.array_equal(index, np.concatenate([np.arange(60), np.arange(60)])[order])
+
+
+def test_edge_length_matches_norm():
+    from swarm_mj.growth.neighbourhood import _length
+
+    rng = np.random.default_rng(9)
+    d = rng.normal(size=(20000, 2)) * 10.0 ** rng.integers(-8, 8, (20000, 1))
+    d[:3] = [[np.nan, 0.0], [np.inf, 1.0], [0.0, 0.0]]
+    assert np.array_equal(_length(d), np.linalg.norm(d, axis=1), equal_nan=True)
