@@ -57,7 +57,8 @@ def velocity_to_unicycle(
     angle = np.arctan2(vy, vx)
     backwards = np.asarray(reverse) & (np.abs(angle) > 0.5 * np.pi)
     err = np.where(backwards, angle - np.copysign(np.pi, angle), angle)
-    v = np.where(backwards, -speed * np.cos(err), speed * np.cos(err))
+    along = np.cos(err)
+    v = np.where(backwards, -speed * along, speed * along)
     omega = p.turn_gain * err
     moving = speed >= p.deadband
     return np.where(moving, v, 0.0), np.where(moving, omega, 0.0)

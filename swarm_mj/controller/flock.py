@@ -45,6 +45,7 @@ import numpy as np
 
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
+from swarm_mj.growth.neighbourhood import directed_order
 
 HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
 MODE_NAMES = ("home", "follow", "wait", "leave")
@@ -177,9 +178,9 @@ def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, n
     owner = np.concatenate([e[:, 0], e[:, 1]])
     other = np.concatenate([e[:, 1], e[:, 0]])
     index = np.concatenate([np.arange(len(e)), np.arange(len(e))])
-    # = np.lexsort((other, owner)): a stable sort of one int64 key per row
-    width = max(int(n), int(other.max()) + 1 if len(other) else 1)
-    order = np.argsort(owner * width + other, kind="stable")
+    # = np.lexsort((other, owner)): a stable sort of one int64 key per row (in O(E) for
+    # sorted distinct rows i < j, the usual case)
+    order = directed_order(e, max(int(n), int(other.max()) + 1 if len(other) else 1))
     return owner[order], other[order], index[order]
 
 

@@ -55,7 +55,7 @@ class Graph:
         src = np.concatenate([self.edges[:, 0], self.edges[:, 1]])
         dst = np.concatenate([self.edges[:, 1], self.edges[:, 0]])
         # the (src, dst) pairs are distinct: sorting their keys = lexsort((dst, src))
-        order = np.argsort(src.astype(np.int64) * self.n + dst)
+        order = directed_order(self.edges, self.n)
         self.indices = dst[order].astype(np.int32)
         counts = np.bincount(src, minlength=self.n) if len(src) else np.zeros(self.n, int)
         self.indptr = np.zeros(self.n + 1, dtype=np.int64)
@@ -148,6 +148,44 @@ class CompleteGraph(Graph):
 def complete_graph(n: int) -> Graph:
     """The complete graph over ``n`` agents (lazy, see :class:`CompleteGraph`)."""
     return CompleteGraph(n)
+
+
+def directed_order(edges: np.ndarray, n: int) -> np.ndarray:
+    """The permutation that sorts both directions of ``edges`` (E, 2), i.e. the rows
+    ``(edges[:, 0], edges[:, 1])`` followed by ``(edges[:, 1], edges[:, 0])``, by (owner,
+    neighbour): ``np.argsort(owner * n + neighbour)`` when those pairs are distinct.
+
+    For sorted distinct rows i < j (a ``Graph``'s edges, the springs) in O(E): each agent's
+    neighbours are the lower ones, in the order of a stable (radix, for n <= 65536) sort by
+    the second column, then the higher ones, already in order. Other inputs: the argsort.
+    """
+    e = np.asarray(edges).reshape(-1, 2)
+    i, j = e[:, 0].astype(np.int64), e[:, 1].astype(np.int64)
+    m = len(i)
+    key = i * n + j
+    if m < 2 or n > 65536 or not (bool(np.all(i < j)) and bool(np.all(key[1:] > key[:-1]))
+                                  and i[0] >= 0 and j[-1] < n and int(j.max()) < n):
+        owner = np.concatenate([i, j])
+        other = np.concatenate([j, i])
+        return np.argsort(owner * max(int(n), int(other.max()) + 1 if m else 1) + other,
+                          kind="stable")
+    low = np.argsort(j.astype(np.uint16), kind="stable")  # rows by j, then i (stable)
+    n_low = np.bincount(j, minlength=n)  # neighbours below each agent
+    n_high = np.bincount(i, minlength=n)
+    start = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(n_low + n_high, out=start[1:])
+    first_high = np.zeros(n, dtype=np.int64)  # the first row with i = agent
+    np.cumsum(n_high[:-1], out=first_high[1:])
+    first_low = np.zeros(n, dtype=np.int64)  # the first position in `low` with j = agent
+    np.cumsum(n_low[:-1], out=first_low[1:])
+    rows = np.arange(m)
+    pos = np.empty(2 * m, dtype=np.int64)  # where each directed row goes
+    pos[:m] = start[i] + n_low[i] + (rows - first_high[i])
+    jl = j[low]
+    pos[m + low] = start[jl] + (rows - first_low[jl])
+    order = np.empty(2 * m, dtype=np.int64)
+    order[pos] = np.arange(2 * m)
+    return order
 
 
 def _line_edges(pts: np.ndarray) -> np.ndarray:

@@ -193,8 +193,10 @@ class DelaunayCache:
                 if len(inner):
                     pr, pp, pq, ps = ext[r[inner]], ext[p[inner]], ext[q[inner]], ext[s[inner]]
                     cand[inner] = (_orient(pr, pp, ps) > tol_o) & (_orient(ps, pq, pr) > tol_o)
-                fixing = np.concatenate([t[cand], u[cand]])
-                if len(np.setdiff1d(np.flatnonzero(inv), fixing)):
+                mended = np.zeros(nt, dtype=bool)
+                mended[t[cand]] = True
+                mended[u[cand]] = True
+                if np.any(inv & ~mended):
                     return self._fail("turned over inside")
             if not cand.any():
                 return self._hull_turns_once(ext, tri, nbr, n, real) or self._fail("hull")

@@ -89,3 +89,19 @@ def test_edge_length_matches_norm():
     d = rng.normal(size=(20000, 2)) * 10.0 ** rng.integers(-8, 8, (20000, 1))
     d[:3] = [[np.nan, 0.0], [np.inf, 1.0], [0.0, 0.0]]
     assert np.array_equal(_length(d), np.linalg.norm(d, axis=1), equal_nan=True)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_directed_order_matches_argsort(seed):
+    from swarm_mj.growth.neighbourhood import directed_order
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 300))
+    e = rng.integers(0, n, (int(rng.integers(0, 4 * n)), 2))
+    for edges in (unique_pairs(e[e[:, 0] != e[:, 1]], n), e):  # sorted distinct; anything
+        edges = edges.astype(np.int64)
+        owner = np.concatenate([edges[:, 0], edges[:, 1]])
+        other = np.concatenate([edges[:, 1], edges[:, 0]])
+        width = max(n, int(other.max()) + 1 if len(other) else 1)
+        want = np.argsort(owner * width + other, kind="stable")
+        assert np.array_equal(directed_order(edges, width), want)
