@@ -296,7 +296,9 @@ class Trial:
         radio = edges[~(silent[edges[:, 0]] | silent[edges[:, 1]])] if faults.enabled else edges
         self.flags = flood_flags(self.flags, radio, SEED_ROBOT)
         inside = g.in_structure()
-        callers = inside & np.any(g.out_state == OPEN, axis=1) & ~silent
+        callers = np.zeros(self.n, dtype=bool)  # inside, an open output port, not silent
+        members = np.flatnonzero(inside & ~silent)
+        callers[members[np.any(g.out_state[members] == OPEN, axis=1)]] = True
         self.calls = flood_calls(self.calls, radio, callers)
         # a half-made link (the recruiter committed, its CONFIRM not yet through) holds
         # its two robots together like a link, so that the handshake can finish

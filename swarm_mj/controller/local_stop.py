@@ -134,7 +134,9 @@ class LocalStop:
         else:
             changed = np.zeros(n, dtype=bool)
             for now, before in zip(state, self._last, strict=True):
-                changed |= np.any(now.reshape(n, -1) != before.reshape(n, -1), axis=1)
+                diff = now.reshape(n, -1) != before.reshape(n, -1)
+                for col in range(diff.shape[1]):  # = np.any(diff, axis=1), column by column
+                    changed |= diff[:, col]
         self._last = state
         self._ticks += 1
         self._track[self._ticks % (self.hold + 1)] = pos

@@ -419,8 +419,8 @@ class Growth:
                 self.genome.apply_agent(self.grad[i], self.in_state[i], self.out_state[i])
 
         # (b) link protocol, for the agents that have something to do
-        recruiters = np.flatnonzero(self._in_struct & (self.out_state == OPEN).any(axis=1)
-                                    & ~self.silent)
+        members = np.flatnonzero(self._in_struct & ~self.silent)  # (few) rows to look at
+        recruiters = members[(self.out_state[members] == OPEN).any(axis=1)]
         active = set(recruiters.tolist())
         active.update(i for i, msgs in inbox.items()
                       if any(m.kind not in _NOT_HANDSHAKE for m in msgs))

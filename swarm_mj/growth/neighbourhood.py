@@ -41,21 +41,21 @@ class Graph:
         self._csr(e)
 
     @classmethod
-    def _of_sorted_keys(cls, n: int, key: np.ndarray) -> Graph:
-        """The graph of the edges with sorted, distinct keys ``i * n + j`` (i < j): what
+    def _of_sorted_pairs(cls, n: int, i: np.ndarray, j: np.ndarray) -> Graph:
+        """The graph of the edges (i, j), i < j, sorted and distinct: what
         ``Graph(n, edges)`` gives, without sorting them again."""
         g = cls.__new__(cls)
         g.n = int(n)
-        g._csr(np.stack([key // g.n, key % g.n], axis=1))
+        g._csr(np.stack([i, j], axis=1), checked=True)
         return g
 
-    def _csr(self, e: np.ndarray) -> None:
+    def _csr(self, e: np.ndarray, checked: bool = False) -> None:
         """Set ``edges`` from sorted distinct rows i < j, (E, 2), and the CSR arrays."""
         self.edges = e.astype(np.int32).reshape(-1, 2)
         src = np.concatenate([self.edges[:, 0], self.edges[:, 1]])
         dst = np.concatenate([self.edges[:, 1], self.edges[:, 0]])
         # the (src, dst) pairs are distinct: sorting their keys = lexsort((dst, src))
-        order = directed_order(self.edges, self.n)
+        order = directed_order(self.edges, self.n, checked=checked)
         self.indices = dst[order].astype(np.int32)
         counts = np.bincount(src, minlength=self.n) if len(src) else np.zeros(self.n, int)
         self.indptr = np.zeros(self.n + 1, dtype=np.int64)
@@ -150,7 +150,14 @@ def complete_graph(n: int) -> Graph:
     return CompleteGraph(n)
 
 
-def directed_order(edges: np.ndarray, n: int) -> np.ndarray:
+def _sorted_distinct(i: np.ndarray, j: np.ndarray, n: int) -> bool:
+    """Rows (i, j) with i < j, in 0..n-1, sorted and distinct."""
+    key = i * n + j
+    return (bool(np.all(i < j)) and bool(np.all(key[1:] > key[:-1])) and i[0] >= 0
+            and int(j.max()) < n)
+
+
+def directed_order(edges: np.ndarray, n: int, checked: bool = False) -> np.ndarray:
     """The permutation that sorts both directions of ``edges`` (E, 2), i.e. the rows
     ``(edges[:, 0], edges[:, 1])`` followed by ``(edges[:, 1], edges[:, 0])``, by (owner,
     neighbour): ``np.argsort(owner * n + neighbour)`` when those pairs are distinct.
@@ -158,13 +165,12 @@ def directed_order(edges: np.ndarray, n: int) -> np.ndarray:
     For sorted distinct rows i < j (a ``Graph``'s edges, the springs) in O(E): each agent's
     neighbours are the lower ones, in the order of a stable (radix, for n <= 65536) sort by
     the second column, then the higher ones, already in order. Other inputs: the argsort.
+    ``checked``: the caller knows the rows are sorted, distinct, i < j, in 0..n-1.
     """
     e = np.asarray(edges).reshape(-1, 2)
     i, j = e[:, 0].astype(np.int64), e[:, 1].astype(np.int64)
     m = len(i)
-    key = i * n + j
-    if m < 2 or n > 65536 or not (bool(np.all(i < j)) and bool(np.all(key[1:] > key[:-1]))
-                                  and i[0] >= 0 and j[-1] < n and int(j.max()) < n):
+    if m < 2 or n > 65536 or not (checked or _sorted_distinct(i, j, n)):
         owner = np.concatenate([i, j])
         other = np.concatenate([j, i])
         return np.argsort(owner * max(int(n), int(other.max()) + 1 if m else 1) + other,
@@ -270,9 +276,11 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
         cache = None  # Qhull is as quick as the flips for so few
     if cache is not None and cache.update(pts):
         cache.reused += 1
-        key = cache.edge_keys()
-        d = pts[key // n] - pts[key % n]
-        return Graph._of_sorted_keys(n, key[_length(d) <= cutoff])
+        i, j = np.divmod(cache.edge_keys(), n)
+        x, y = pts[:, 0].copy(), pts[:, 1].copy()  # contiguous: quicker gathers
+        dx, dy = x[i] - x[j], y[i] - y[j]
+        keep = np.sqrt(dx * dx + dy * dy) <= cutoff  # = _length (the norm), the same values
+        return Graph._of_sorted_pairs(n, i[keep], j[keep])
     uniq, first, inverse = _unique_points(pts)
     m = len(uniq)
     if m >= 3:

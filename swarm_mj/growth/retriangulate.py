@@ -51,13 +51,22 @@ def _orient(pa, pb, pc):
             - (pb[:, 1] - pa[:, 1]) * (pc[:, 0] - pa[:, 0]))
 
 
-def _incircle(pa, pb, pc, pd):
-    """In-circle determinant of d against counter-clockwise (a, b, c), each (K, 2), computed
-    relative to d: ``(det, l2)``, det > 0 when d is inside the circumcircle; l2 (K,) the
-    largest squared distance from d to a, b, c."""
-    adx, ady = pa[:, 0] - pd[:, 0], pa[:, 1] - pd[:, 1]
-    bdx, bdy = pb[:, 0] - pd[:, 0], pb[:, 1] - pd[:, 1]
-    cdx, cdy = pc[:, 0] - pd[:, 0], pc[:, 1] - pd[:, 1]
+def _orient_at(x, y, a, b, c):
+    """:func:`_orient` of the points with indices a, b, c (K,) into the coordinates x, y
+    (M,)."""
+    xa, ya = x[a], y[a]
+    return (x[b] - xa) * (y[c] - ya) - (y[b] - ya) * (x[c] - xa)
+
+
+def _incircle_at(x, y, a, b, c, d):
+    """In-circle determinant of the points with indices d against counter-clockwise
+    (a, b, c), all (K,) into the coordinates x, y (M,), computed relative to d: ``(det,
+    l2)``, det > 0 when d is inside the circumcircle; l2 (K,) the largest squared distance
+    from d to a, b, c."""
+    xd, yd = x[d], y[d]
+    adx, ady = x[a] - xd, y[a] - yd
+    bdx, bdy = x[b] - xd, y[b] - yd
+    cdx, cdy = x[c] - xd, y[c] - yd
     ad, bd, cd = adx * adx + ady * ady, bdx * bdx + bdy * bdy, cdx * cdx + cdy * cdy
     det = ad * (bdx * cdy - cdx * bdy) + bd * (cdx * ady - adx * cdy) + cd * (adx * bdy - bdx * ady)
     return det, np.maximum(np.maximum(ad, bd), cd)
@@ -68,8 +77,9 @@ class DelaunayCache:
 
     ``tri`` (T, 3) int64 vertex indices (N = the vertex at infinity), real triangles
     counter-clockwise; ``nbr`` (T, 3) int64, ``nbr[t, k]`` the triangle across the edge
-    opposite ``tri[t, k]``. Counters ``reused``, ``rebuilt`` and ``flips`` say how updates
-    went (for tests and benchmarks).
+    opposite ``tri[t, k]``; ``opp[t, k]`` the slot of ``t`` in that neighbour. Counters
+    ``reused``, ``rebuilt``, ``flips`` and ``rounds`` say how updates went, ``why`` why the
+    last one needed Qhull (for tests and benchmarks).
     """
 
     def __init__(self):
@@ -80,6 +90,7 @@ class DelaunayCache:
         self.reused = 0
         self.rebuilt = 0
         self.flips = 0
+        self.rounds = 0
         self.why = ""  # why the last update needed Qhull
 
     # ------------------------------------------------------------------ set up
@@ -147,10 +158,11 @@ class DelaunayCache:
         scale = max(1.0, float(pts.max()), -float(pts.min()))
         tol_o = _TOL * scale * scale
         ext = np.concatenate([pts, np.zeros((1, 2))])  # row N: the vertex at infinity
+        x, y = ext[:, 0].copy(), ext[:, 1].copy()  # contiguous: quicker gathers
         nt = len(tri)
         # per triangle: real (no vertex at infinity), and twice its signed area
         real = ~np.any(tri == n, axis=1)
-        o_tri = _orient(ext[tri[:, 0]], ext[tri[:, 1]], ext[tri[:, 2]])
+        o_tri = _orient_at(x, y, tri[:, 0], tri[:, 1], tri[:, 2])
         if np.any(real & (np.abs(o_tri) <= tol_o)):
             return self._fail("flat triangle")
         inv = real & (o_tri < 0.0)
@@ -158,13 +170,14 @@ class DelaunayCache:
         NXT, PRV = self._nxt, self._prv
         sl = np.flatnonzero(self._owner < nf)  # every edge once
         for _ in range(_MAX_ROUNDS):
+            self.rounds += 1
             t = sl // 3
             u = nf[sl]
             su = 3 * u + of[sl]  # the same edge seen from u
             r, p, q, s = tf[sl], tf[NXT[sl]], tf[PRV[sl]], tf[su]
             # (1) two real, positive triangles: the in-circle test of s against t
             rr = real[t] & real[u] & ~inv[t] & ~inv[u]
-            det, d2 = _incircle(ext[r], ext[p], ext[q], ext[s])
+            det, d2 = _incircle_at(x, y, r, p, q, s)
             tol = _TOL * scale * scale * (np.abs(o_tri[t]) + 16.0 * d2)
             if np.any(rr & (np.abs(det) <= tol)):
                 return self._fail("near-cocircular")
@@ -177,7 +190,7 @@ class DelaunayCache:
                 a = np.where(qn, r[gg], s[gg])
                 b = np.where(qn, p[gg], q[gg])
                 c = np.where(qn, s[gg], r[gg])
-                o = _orient(ext[a], ext[b], ext[c])
+                o = _orient_at(x, y, a, b, c)
                 if np.any(np.abs(o) <= tol_o):
                     return self._fail("near-collinear hull")
                 cand[gg] = o > 0.0
@@ -191,15 +204,18 @@ class DelaunayCache:
                 cand |= ghost
                 inner = np.flatnonzero((bad_t | bad_u) & real[t] & real[u])
                 if len(inner):
-                    pr, pp, pq, ps = ext[r[inner]], ext[p[inner]], ext[q[inner]], ext[s[inner]]
-                    cand[inner] = (_orient(pr, pp, ps) > tol_o) & (_orient(ps, pq, pr) > tol_o)
+                    ri, pi, qi, si = r[inner], p[inner], q[inner], s[inner]
+                    cand[inner] = ((_orient_at(x, y, ri, pi, si) > tol_o)
+                                   & (_orient_at(x, y, si, qi, ri) > tol_o))
                 mended = np.zeros(nt, dtype=bool)
                 mended[t[cand]] = True
                 mended[u[cand]] = True
                 if np.any(inv & ~mended):
                     return self._fail("turned over inside")
             if not cand.any():
-                return self._hull_turns_once(ext, tri, nbr, n, real) or self._fail("hull")
+                if not self._hull_turns_once(ext, tri, nbr, n, real):
+                    return self._fail("hull")
+                return self._covers_hull(ext, tri, real, o_tri) or self._fail("area")
             sl, su, t, u = sl[cand], su[cand], t[cand], u[cand]
             # independent flips: each claims its two triangles and their four outer
             # neighbours; the lowest claim on all six goes ahead this round
@@ -237,7 +253,7 @@ class DelaunayCache:
             new = np.concatenate([t, u])
             tn = tri[new]
             real[new] = ~np.any(tn == n, axis=1)
-            o_tri[new] = _orient(ext[tn[:, 0]], ext[tn[:, 1]], ext[tn[:, 2]])
+            o_tri[new] = _orient_at(x, y, tn[:, 0], tn[:, 1], tn[:, 2])
             if np.any(real[new] & (np.abs(o_tri[new]) <= tol_o)):
                 return self._fail("flat triangle")
             inv[new] = real[new] & (o_tri[new] < 0.0)
@@ -245,6 +261,17 @@ class DelaunayCache:
             dirty = np.unique(np.concatenate([group.reshape(-1), wait]))
             sl = (3 * dirty[:, None] + np.arange(3)).reshape(-1)
         return self._fail("rounds")
+
+    @staticmethod
+    def _covers_hull(ext, tri, real, o_tri) -> bool:
+        """A last check: the real triangles' areas add up to the hull's (shoelace over the
+        ghosts' edges), to 1e-9 relative."""
+        g = np.flatnonzero(~real)
+        m = np.argmax(tri[g] == len(ext) - 1, axis=1)
+        a, b = ext[tri[g, _NEXT[m]]] - ext[0], ext[tri[g, _PREV[m]]] - ext[0]  # no cancelling
+        hull = -np.sum(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])  # clockwise: negative
+        inside = np.sum(o_tri[real])
+        return bool(abs(inside - hull) <= 1e-9 * abs(hull))
 
     def _fail(self, why: str) -> bool:
         self.why = why
