@@ -292,9 +292,10 @@ def behaviour(
     # search state machine, for robots that are not spring driven
     new_mode = mode.copy()
     new_timer = timer + dt
-    to_wait = (p.search == "alpha") & requests
-    new_mode = np.where(to_wait, WAIT, new_mode)
-    new_timer = np.where(to_wait, 0.0, new_timer)
+    if p.search == "alpha":  # (else no robot starts to wait: the two passes change nothing)
+        to_wait = requests
+        new_mode = np.where(to_wait, WAIT, new_mode)
+        new_timer = np.where(to_wait, 0.0, new_timer)
     wait_over = (new_mode == WAIT) & (new_timer >= p.wait_time)
     new_mode = np.where(wait_over, FOLLOW, new_mode)
     start_follow = (new_mode == HOME) & front_seen
@@ -307,11 +308,11 @@ def behaviour(
     new_mode = np.where(lost, HOME, new_mode)
     # patience: time spent following since the last request; out of it -> LEAVE
     new_patience = np.where((new_mode == FOLLOW) & ~requests, patience + dt, 0.0)
-    impatient = (p.follow_timeout > 0.0) & (new_mode == FOLLOW) & (
-        new_patience >= p.follow_timeout)
-    new_mode = np.where(impatient, LEAVE, new_mode)
-    new_timer = np.where(impatient, 0.0, new_timer)
-    new_patience = np.where(impatient, 0.0, new_patience)
+    if p.follow_timeout > 0.0:  # (else nobody is impatient: the passes change nothing)
+        impatient = (new_mode == FOLLOW) & (new_patience >= p.follow_timeout)
+        new_mode = np.where(impatient, LEAVE, new_mode)
+        new_timer = np.where(impatient, 0.0, new_timer)
+        new_patience = np.where(impatient, 0.0, new_patience)
     left = (new_mode == LEAVE) & (new_timer >= p.leave_time)
     new_mode = np.where(left, HOME, new_mode)
     new_mode = np.where(driven, HOME, new_mode)
