@@ -1,7 +1,7 @@
 """``swarm-mj bench``: performance figures of the simulator.
 
-Each figure comes from one function in :data:`BENCHMARKS`, ``f(args) -> list[str]`` (lines to
-print); add a function to add a figure. ``--only NAME`` runs one of them.
+Each figure comes from one function in :data:`BENCHMARKS`, ``f(args)`` -> the lines to print
+(a list, or a generator); add a function to add a figure. ``--only NAME`` runs one of them.
 
 Scenes (physics, ir): ``N`` robots in a square arena of side ``0.2 sqrt(N)`` m (23 % of the
 floor covered), each driven with its own constant random wheel speeds, so robots collide with
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import math
 import platform
+import sys
 import time
 
 DEFAULT_EXPERIMENT = "experiments/fig5_creature.toml"
@@ -148,32 +149,81 @@ def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
     return spent, total
 
 
-def bench_model(args: argparse.Namespace) -> list[str]:
-    """The whole model (Trial.tick): ms per tick by stage, robot-seconds per wall second."""
+def bare_physics_seconds(world, steps: int) -> float:
+    """Wall seconds of ``steps`` bare ``mj_step`` calls on ``world.model`` and a copy of
+    ``world.data`` (the current state and controls; nothing else runs in the loop)."""
+    import copy
+
+    import mujoco
+
+    m, d = world.model, copy.copy(world.data)
+    step = mujoco.mj_step
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        step(m, d)
+    return time.perf_counter() - t0
+
+
+def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
+                  ticks: int = 50, warmup: int = 10) -> dict:
+    """The whole-model figure for ``n`` robots, as a dict (the ``--json`` object).
+
+    Keys: ``n``, ``fidelity``, ``arena_m`` (side), ``ticks``, ``robot_s_per_s``,
+    ``ms_per_tick``, ``stages`` (ms per tick by stage, :data:`MODEL_STAGES` + "other"),
+    ``physics_ms_per_tick`` (the bare ``mj_step`` loop), ``physics_ratio`` (the whole model's
+    wall time over that of the bare loop, same model, same number of steps, same run),
+    ``peak_rss_mb`` (``ru_maxrss`` of the process so far), ``build_s`` (Trial construction,
+    all of it), ``compile_s`` (``spec.compile()``, part of ``build_s``), ``links``."""
     import resource
 
+    t0 = time.perf_counter()
+    trial, side = model_trial(n, experiment, overrides=(f"world.fidelity={fidelity}",))
+    build = time.perf_counter() - t0
+    for _ in range(warmup):
+        trial.tick()
+    spent, total = _time_model(trial, ticks)
+    world = trial.world
+    bare = bare_physics_seconds(world, ticks * world.cfg.substeps)
+    sim = ticks * world.cfg.control_period
     names = [name for name, _, _ in MODEL_STAGES] + ["other"]
-    lines = [f"whole model (Trial.tick of {args.experiment}, {args.ticks} ticks after "
-             f"{args.warmup} warm-up; ms per tick by stage):",
-             "  " + f"{'fidelity':8} {'N':>6} {'arena m':>7} {'build s':>7} " + " ".join(
-                 f"{n:>8}" for n in names) + f" {'total':>8} {'robot-s/s':>10} "
-             f"{'links':>5} {'maxrss MB':>9}"]
+    return {
+        "n": n, "fidelity": fidelity, "arena_m": round(side, 4), "ticks": ticks,
+        "robot_s_per_s": n * sim / total,
+        "ms_per_tick": total / ticks * 1e3,
+        "stages": {k: spent[k] / ticks * 1e3 for k in names},
+        "physics_ms_per_tick": bare / ticks * 1e3,
+        "physics_ratio": total / bare,
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "build_s": build,
+        "compile_s": world.build_seconds["compile"],
+        "links": len(trial.growth.links()),
+    }
+
+
+def bench_model(args: argparse.Namespace):
+    """The whole model (Trial.tick): ms per tick by stage, robot-seconds per wall second;
+    with ``--json``, one JSON object per figure (:func:`measure_model`) instead. Yields the
+    lines as each figure is measured."""
+    import json
+
+    names = [name for name, _, _ in MODEL_STAGES] + ["other"]
+    if not args.json:
+        yield (f"whole model (Trial.tick of {args.experiment}, {args.ticks} ticks after "
+               f"{args.warmup} warm-up; ms per tick by stage; ratio = total / bare mj_step "
+               "loop):")
+        yield ("  " + f"{'fidelity':8} {'N':>6} {'arena m':>7} {'build s':>7} {'comp s':>6} "
+               + " ".join(f"{n:>7}" for n in names) + f" {'total':>7} {'robot-s/s':>9} "
+               f"{'ratio':>5} {'links':>5} {'maxrss MB':>9}")
     for fidelity in args.fidelity:
         for n in args.robots:
-            t0 = time.perf_counter()
-            trial, side = model_trial(n, args.experiment,
-                                      overrides=(f"world.fidelity={fidelity}",))
-            build = time.perf_counter() - t0
-            for _ in range(args.warmup):
-                trial.tick()
-            spent, total = _time_model(trial, args.ticks)
-            sim = args.ticks * trial.cfg.world.control_period
-            rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-            lines.append("  " + f"{fidelity:8} {n:6d} {side:7.2f} {build:7.2f} " + " ".join(
-                f"{spent[k] / args.ticks * 1e3:8.2f}" for k in names)
-                + f" {total / args.ticks * 1e3:8.2f} {n * sim / total:10.0f} "
-                f"{len(trial.growth.links()):5d} {rss:9.0f}")
-    return lines
+            r = measure_model(n, fidelity, args.experiment, args.ticks, args.warmup)
+            if args.json:
+                yield json.dumps(r)
+                continue
+            yield ("  " + f"{fidelity:8} {n:6d} {r['arena_m']:7.2f} {r['build_s']:7.2f} "
+                   f"{r['compile_s']:6.2f} " + " ".join(f"{r['stages'][k]:7.2f}" for k in names)
+                   + f" {r['ms_per_tick']:7.2f} {r['robot_s_per_s']:9.0f} "
+                   f"{r['physics_ratio']:5.2f} {r['links']:5d} {r['peak_rss_mb']:9.0f}")
 
 
 #: The benchmarks, in the order they print: (name, function).
@@ -210,6 +260,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="timed ticks per model figure (default 50)")
     p.add_argument("--warmup", type=int, default=10,
                    help="untimed ticks before them (default 10)")
+    p.add_argument("--json", action="store_true",
+                   help="with --only model: one JSON object per figure on stdout")
     p.set_defaults(func=main)
 
 
@@ -223,11 +275,13 @@ def main(args: argparse.Namespace) -> int:
     if args.ticks < 1 or args.warmup < 0:
         raise UserError("--ticks/--warmup", "", f"{args.ticks}/{args.warmup}",
                         "ticks >= 1, warm-up >= 0")
+    if args.json and args.only != "model":
+        raise UserError("--json", "", "without --only model", "--only model --json")
     args.robots = _int_list(args.robots) if isinstance(args.robots, str) else args.robots
     if isinstance(args.fidelity, str):
         args.fidelity = ["planar", "wheeled"] if args.fidelity == "both" else [args.fidelity]
     print(f"swarm-mj bench: mujoco {mujoco.__version__}, {platform.machine()}, "
-          f"python {platform.python_version()}")
+          f"python {platform.python_version()}", file=sys.stderr if args.json else sys.stdout)
     for name, func in BENCHMARKS:
         if args.only and name != args.only:
             continue

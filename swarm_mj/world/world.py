@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import mujoco
 import numpy as np
 
@@ -26,6 +28,9 @@ class World:
         initial_poses: (N, 3) x, y, yaw as placed.
         robot_radius, wheel_radius, axle_track, max_wheel_speed, ir_range: floats (SI).
         ir_angles: (8,) IR directions in the robot frame, rad (counter-clockwise from +x).
+        build_seconds: wall seconds of the construction: ``build`` (placement and the
+            ``MjSpec``), ``compile`` (``spec.compile()``), ``setup`` (``MjData``, name
+            look-ups, the first ``mj_forward``). Informational (``swarm-mj bench``).
     """
 
     robot_radius = robot.ROBOT_RADIUS
@@ -38,8 +43,10 @@ class World:
         self.n = cfg.n_robots
         self.ir_range = float(cfg.ir_range)
         self.ir_angles = robot.IR_ANGLES.copy()
+        t0 = time.perf_counter()
         self.initial_poses = place_robots(cfg, rng)
         self._spec = build_spec(cfg, self.initial_poses)
+        t1 = time.perf_counter()
         # Compiling runs mj_forward once; its rangefinders (every ray against every geom,
         # O(N^2)) would be half the compile time at N = 3000 and are never read.
         flags = self._spec.option.disableflags
@@ -48,6 +55,7 @@ class World:
             self.model = self._spec.compile()
         finally:
             self._spec.option.disableflags = flags
+        t2 = time.perf_counter()
         self.data = mujoco.MjData(self.model)
         m = self.model
         n = self.n
@@ -83,6 +91,8 @@ class World:
         m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         mujoco.mj_forward(m, self.data)
         self._warnings = self._warning_count()
+        self.build_seconds = {"build": t1 - t0, "compile": t2 - t1,
+                              "setup": time.perf_counter() - t2}
 
     # -- construction helpers -------------------------------------------------------------
     def _static_shapes(self):
