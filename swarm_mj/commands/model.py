@@ -44,6 +44,7 @@ def main(args: argparse.Namespace) -> int:
     world = World(cfg, trial_rngs(seed)["placement"])
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(world.spec_xml())
-    print(f"wrote {args.out}: {cfg.n_robots} {cfg.fidelity} robots, "
-          f"{world.model.nsensor} rangefinders, {cfg.arena_size[0]:g} x {cfg.arena_size[1]:g} m")
+    sensors = world.visual()[0].nsensor
+    print(f"wrote {args.out}: {cfg.n_robots} {cfg.fidelity} robots, {sensors} rangefinders, "
+          f"{cfg.arena_size[0]:g} x {cfg.arena_size[1]:g} m")
     return 0

@@ -171,11 +171,13 @@ def open_mujoco(args: argparse.Namespace) -> int:
     trial = Trial(cfg, seed)
     scene = trial.scene_info()
     period = float(scene.control_period)
-    model = trial.world.model  # this trial's own model: its lights only change the picture
+    # the trial's full model (visual geoms; the physics model lacks them), posed each frame;
+    # its own copy: its lights only change the picture
+    model, data = trial.world.visual()
     model.light_diffuse[:] = model.light_diffuse * LIGHT_SCALE  # the floor stays grey,
     model.vis.headlight.diffuse[:] = model.vis.headlight.diffuse * LIGHT_SCALE  # not white
     try:
-        viewer = mujoco.viewer.launch_passive(trial.world.model, trial.world.data)
+        viewer = mujoco.viewer.launch_passive(model, data)
     except Exception as err:  # no GLFW window: driver or display problem
         raise RunError(f"MuJoCo's viewer could not open a window ({type(err).__name__}: "
                        f"{err}); on a machine without a GPU apt-get install "
@@ -193,6 +195,7 @@ def open_mujoco(args: argparse.Namespace) -> int:
             if trial.sim_time < max_time:
                 frame = trial.frame(trial.tick())
                 with viewer.lock():
+                    trial.world.visual()  # pose the drawn model at the new state
                     viewer.user_scn.ngeom = 0
                     decorate_scene(viewer.user_scn, frame, scene.robot_radius)
             viewer.sync()

@@ -152,7 +152,7 @@ class Video3DObserver:
         ensure_headless_gl()
         import mujoco
 
-        model = world.model
+        model, _ = world.visual()  # the full model: the physics model lacks what only draws
         if self.camera is not None and mujoco.mj_name2id(
             model, mujoco.mjtObj.mjOBJ_CAMERA, self.camera
         ) < 0:
@@ -199,7 +199,7 @@ class Video3DObserver:
         """The model's scene from the camera, the lights dimmed, the floor slab added."""
         mj = self._mujoco
         if self.camera is not None:
-            self._renderer.update_scene(self._world.data, camera=self.camera)
+            self._renderer.update_scene(self._world.visual()[1], camera=self.camera)
             box = framing_mod.arena_box(self.scene.arena_size, self.scene.robot_radius)
         else:
             box = self._view_box(frame)
@@ -207,7 +207,7 @@ class Video3DObserver:
             cam.lookat[:] = ((box[0] + box[1]) / 2, (box[2] + box[3]) / 2, 0.0)
             half_h = (box[3] - box[2]) / 2
             cam.distance = half_h / np.tan(np.radians(self._fovy) / 2) + self._z
-            self._renderer.update_scene(self._world.data, camera=cam)
+            self._renderer.update_scene(self._world.visual()[1], camera=cam)
         scn = self._renderer.scene
         for k in range(scn.nlight):
             scn.lights[k].diffuse[:] = np.asarray(scn.lights[k].diffuse) * LIGHT_SCALE

@@ -116,8 +116,12 @@ def _darts(n, ax, ay, d, cfg, rng, budget):
     return None
 
 
-def build_spec(cfg: WorldConfig, poses: np.ndarray) -> mujoco.MjSpec:
-    """The whole scene as an ``MjSpec`` (not compiled). Robot i is named ``r<i>_...``."""
+def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False
+               ) -> mujoco.MjSpec:
+    """The whole scene as an ``MjSpec`` (not compiled). Robot i is named ``r<i>_...``.
+
+    ``physics_only``: without the robots' visual-only geoms and rangefinders, and (planar)
+    without their IR sites (``robot.add_robot``, :func:`physics_parts`); same dynamics."""
     spec = mujoco.MjSpec()
     spec.modelname = f"swarm_{cfg.fidelity}_{len(poses)}"
     spec.compiler.degree = False
@@ -168,9 +172,18 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray) -> mujoco.MjSpec:
     wb.add_camera(name="top", pos=[0, 0, z], quat=[1, 0, 0, 0], fovy=fovy)
     spec.stat.center = [0, 0, 0]
     spec.stat.extent = span
-    add_robots(spec, poses, cfg.fidelity, cfg.ir_range)
+    visuals, sites = physics_parts(cfg.fidelity) if physics_only else (True, True)
+    add_robots(spec, poses, cfg.fidelity, cfg.ir_range, visuals=visuals, sites=sites)
     spec.memory = memory_bytes(len(poses), cfg.fidelity)
     return spec
+
+
+def physics_parts(fidelity: str) -> tuple[bool, bool]:
+    """(visuals, sites) of a robot in the physics model. The planar IR sites are posed by
+    ``World`` from the body pose (the same arithmetic as MuJoCo's, bit for bit, checked by
+    tests/world/test_physics_model.py); the wheeled robot keeps its sites (a tilted body's
+    site frames are not reproduced bit for bit)."""
+    return (False, fidelity != "planar")
 
 
 def memory_bytes(n: int, fidelity: str) -> int:
@@ -188,7 +201,8 @@ def memory_bytes(n: int, fidelity: str) -> int:
 
 
 def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: float,
-               digits: int = 2, per_mid: int | None = None) -> None:
+               digits: int = 2, per_mid: int | None = None, visuals: bool = True,
+               sites: bool = True) -> None:
     """Add robot i at ``poses[i]`` (named ``r<i>_...``) to ``spec``, in index order.
 
     Every ``add_body``/``add_geom``/``add_site``/``add_joint`` of an ``MjSpec`` rebuilds the
@@ -207,7 +221,8 @@ def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: 
     leaf = 10 ** digits
     if n <= leaf:
         for i, (x, y, yaw) in enumerate(poses):
-            robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range)
+            robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range,
+                            visuals=visuals, sites=sites)
         return
 
     def new_spec(default: str) -> mujoco.MjSpec:
@@ -221,7 +236,7 @@ def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: 
         for i in range(start, min(n, start + leaf)):
             x, y, yaw = poses[i]
             robot.add_robot(sub, i, float(x), float(y), float(yaw), fidelity, ir_range,
-                            prefix=names(i))
+                            prefix=names(i), visuals=visuals, sites=sites)
         return sub
 
     spec.attach(leaf_spec(0, lambda i: f"{i}_"), prefix="r", frame=spec.worldbody.add_frame())

@@ -99,6 +99,8 @@ def add_robot(
     fidelity: str,
     ir_range: float,
     prefix: str | None = None,
+    visuals: bool = True,
+    sites: bool = True,
 ) -> None:
     """Add robot ``index`` (names prefixed ``r<index>_``) to ``spec`` at pose (x, y, yaw).
 
@@ -110,6 +112,12 @@ def add_robot(
     joint velocity actuators ``vx``, ``vy``, ``wz`` take world-frame targets.
     wheeled: a free body at the placement with two hinge wheels ``left``/``right`` and
     velocity actuators on them (ctrl = wheel angular speed, rad/s).
+
+    What the dynamics never read can be left out (the physics model ``World`` steps;
+    ``World.visual`` is the full one): ``visuals=False`` drops the visual-only geoms (top,
+    heading, the planar robot's two wheel discs; contype = conaffinity = 0, mass 0) and the
+    8 rangefinders; ``sites=False`` (only with ``visuals=False``) also drops the 8 IR sites.
+    The body's mass and inertia are explicit, so the dynamics are the same.
     """
     p = f"r{index}_" if prefix is None else prefix
     R = ROBOT_RADIUS
@@ -139,6 +147,29 @@ def add_robot(
         mass=0,
         rgba=_SHELL_RGBA,
     )
+    if visuals or sites:
+        _add_visuals_and_ir(spec, body, p, fidelity, ir_range, visuals)
+    if fidelity == "planar":
+        for name, joint, kv in (("vx", "x", KV_PLANAR_XY), ("vy", "y", KV_PLANAR_XY),
+                                ("wz", "yaw", KV_PLANAR_YAW)):
+            act = spec.add_actuator(name=p + name, target=p + joint,
+                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            act.set_to_velocity(kv=kv)
+        return
+    _add_wheels_and_casters(spec, body, p)
+
+
+def _add_visuals_and_ir(spec, body, p, fidelity, ir_range, visuals) -> None:
+    """The 8 IR sites of one robot; with ``visuals``, its visual-only geoms and its 8
+    rangefinders too (in the order of the full robot: top, heading, sites and sensors, wheel
+    discs)."""
+    R = ROBOT_RADIUS
+    if not visuals:
+        for k, (d, quat) in enumerate(zip(_IR_DIRS, _IR_QUATS, strict=True)):
+            body.add_site(name=f"{p}ir{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                          size=[0.003, 0, 0], pos=[R * d[0], R * d[1], IR_HEIGHT], quat=quat,
+                          rgba=[1, 0.2, 0.2, 1], group=4)
+        return
     _visual(body, p + "top", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.05, 0.001, 0],
             pos=[0, 0, SHELL_Z[1] + 0.001], rgba=[0.9, 0.9, 0.9, 1])
     _visual(body, p + "heading", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.004, 0.0015],
@@ -151,18 +182,16 @@ def add_robot(
                                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{p}ir{k}",
                                  cutoff=ir_range)
         sensor.intprm[0] = 1  # data="dist"; compile fails without it
-    wheel_quat = _WHEEL_QUAT
     if fidelity == "planar":
         for side, sy in (("left", 1), ("right", -1)):
             _visual(body, f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                     size=[WHEEL_RADIUS, WHEEL_HALF_WIDTH, 0], pos=[0, sy * AXLE_TRACK / 2,
-                    WHEEL_RADIUS], quat=wheel_quat, rgba=_BLACK)
-        for name, joint, kv in (("vx", "x", KV_PLANAR_XY), ("vy", "y", KV_PLANAR_XY),
-                                ("wz", "yaw", KV_PLANAR_YAW)):
-            act = spec.add_actuator(name=p + name, target=p + joint,
-                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            act.set_to_velocity(kv=kv)
-        return
+                    WHEEL_RADIUS], quat=_WHEEL_QUAT, rgba=_BLACK)
+
+
+def _add_wheels_and_casters(spec, body, p) -> None:
+    """The wheeled robot's casters, wheel bodies, hinges and wheel actuators."""
+    wheel_quat = _WHEEL_QUAT
     for cx, name in ((CASTER_X, "caster_front"), (-CASTER_X, "caster_back")):
         body.add_geom(name=p + name, type=mujoco.mjtGeom.mjGEOM_SPHERE,
                       size=[CASTER_RADIUS, 0, 0], pos=[cx, 0, CASTER_RADIUS],

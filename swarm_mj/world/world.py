@@ -45,40 +45,35 @@ class World:
         self.ir_angles = robot.IR_ANGLES.copy()
         t0 = time.perf_counter()
         self.initial_poses = place_robots(cfg, rng)
-        self._spec = build_spec(cfg, self.initial_poses)
+        spec = build_spec(cfg, self.initial_poses, physics_only=True)
         t1 = time.perf_counter()
-        # Compiling runs mj_forward once; its rangefinders (every ray against every geom,
-        # O(N^2)) would be half the compile time at N = 3000 and are never read.
-        flags = self._spec.option.disableflags
-        self._spec.option.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR
-        try:
-            self.model = self._spec.compile()
-        finally:
-            self._spec.option.disableflags = flags
+        self.model = spec.compile()
         t2 = time.perf_counter()
         self.data = mujoco.MjData(self.model)
+        self._visual = None  # (spec, model, data, sensor addresses), built on demand
         m = self.model
         n = self.n
 
-        def ids(kind, fmt):
-            return np.array([mujoco.mj_name2id(m, kind, fmt.format(i)) for i in range(n)],
+        def ids(kind, fmt, model=m):
+            return np.array([mujoco.mj_name2id(model, kind, fmt.format(i)) for i in range(n)],
                             dtype=np.int64)
 
+        self._ids = ids
         J, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR
         self._body = ids(mujoco.mjtObj.mjOBJ_BODY, "r{}_robot")
         self._shell = ids(mujoco.mjtObj.mjOBJ_GEOM, "r{}_shell")
-        self._site = np.stack([ids(mujoco.mjtObj.mjOBJ_SITE, f"r{{}}_ir{k}")
-                               for k in range(robot.N_IR)], axis=1).reshape(n, robot.N_IR)
-        sens = np.stack([ids(mujoco.mjtObj.mjOBJ_SENSOR, f"r{{}}_ir{k}")
-                         for k in range(robot.N_IR)], axis=1).reshape(n, robot.N_IR)
-        self._sensadr = m.sensor_adr[sens] if n else np.zeros((0, robot.N_IR), dtype=int)
         if cfg.fidelity == "planar":
+            # IR sites are not in the physics model: posed from the body (ir_site_frames)
+            self._site = None
+            self._site_pos, self._site_quat = ir_site_frames()
             jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
             self._q = np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
             self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
             self._act = np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
                                  axis=1).reshape(n, 3)
         else:
+            self._site = np.stack([ids(mujoco.mjtObj.mjOBJ_SITE, f"r{{}}_ir{k}")
+                                   for k in range(robot.N_IR)], axis=1).reshape(n, robot.N_IR)
             root = ids(J, "r{}_root")
             self._q0 = m.jnt_qposadr[root] if n else np.zeros(0, dtype=int)
             self._v0 = m.jnt_dofadr[root] if n else np.zeros(0, dtype=int)
@@ -86,9 +81,6 @@ class World:
                                  axis=1).reshape(n, 2)
         # Static obstacles (walls, boxes, cylinders) for the fast ray cast, in 2D.
         self._rects, self._circles = self._static_shapes()
-        # Rangefinders cost ~380 ms per call for 1000 robots: never computed while stepping;
-        # ir_mode "mujoco" runs them on demand in ir_ranges().
-        m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
         mujoco.mj_forward(m, self.data)
         self._warnings = self._warning_count()
         self.build_seconds = {"build": t1 - t0, "compile": t2 - t1,
@@ -120,8 +112,42 @@ class World:
         return float(self.data.time)
 
     def spec_xml(self) -> str:
-        """The generated MJCF as a string (loads on its own in plain MuJoCo)."""
-        return self._spec.to_xml()
+        """The MJCF of the full model (:meth:`visual`) as a string (loads on its own in
+        plain MuJoCo)."""
+        return self._full()[0].to_xml()
+
+    def _full(self):
+        """(spec, model, data, sensor addresses (N, 8)) of the full model, built once."""
+        if self._visual is None:
+            spec = build_spec(self.cfg, self.initial_poses)
+            # Compiling runs mj_forward once; its rangefinders (every ray against every
+            # geom, O(N^2)) would be half the compile time at N = 3000 and are not read.
+            flags = spec.option.disableflags
+            spec.option.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR
+            try:
+                model = spec.compile()
+            finally:
+                spec.option.disableflags = flags
+            model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
+            sens = np.stack([self._ids(mujoco.mjtObj.mjOBJ_SENSOR, f"r{{}}_ir{k}", model)
+                             for k in range(robot.N_IR)], axis=1).reshape(self.n, robot.N_IR)
+            adr = model.sensor_adr[sens] if self.n else np.zeros((0, robot.N_IR), dtype=int)
+            self._visual = (spec, model, mujoco.MjData(model), adr)
+        return self._visual
+
+    def visual(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        """The full model (visual-only geoms, IR sites, rangefinders, lights, cameras) and
+        its data, posed at the current state (qpos, qvel, time copied from the physics
+        model, which has the same joints in the same order; kinematics and cameras
+        computed). Built on the first call; each call re-poses the same ``MjData``. For
+        renderers and viewers: the physics model :attr:`model` lacks what only draws."""
+        _, model, data, _ = self._full()
+        data.qpos[:] = self.data.qpos
+        data.qvel[:] = self.data.qvel
+        data.time = self.data.time
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_camlight(model, data)
+        return model, data
 
     def step(self, wheel_speeds) -> None:
         """Advance one control period with wheel speeds (N, 2) [left, right], rad/s.
@@ -214,24 +240,80 @@ class World:
             return self.ir_ranges_mujoco()
         return self.ir_ranges_fast()
 
+    def ir_origins(self) -> tuple[np.ndarray, np.ndarray]:
+        """(N, 8, 2) origins (m) and (N, 8, 2) unit directions (x, y) of the IR rays, world
+        frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``. Planar: posed
+        here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`)."""
+        d = self.data
+        if self._site is None:
+            b = self._body
+            return pose_sites(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos,
+                              self._site_quat)
+        org = d.site_xpos[self._site][..., :2]
+        mat = d.site_xmat[self._site]
+        return org, np.stack([mat[..., 2], mat[..., 5]], axis=-1)
+
     def ir_ranges_fast(self) -> np.ndarray:
         """The culled analytic ray cast (``raycast.cast``) on the current site poses."""
         d = self.data
-        org = d.site_xpos[self._site][..., :2]
-        mat = d.site_xmat[self._site]
-        dirs = np.stack([mat[..., 2], mat[..., 5]], axis=-1)
+        org, dirs = self.ir_origins()
         centres = d.geom_xpos[self._shell][:, :2]
         return raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
                             self._rects, self._circles, reach=self.robot_radius + 1e-3)
 
     def ir_ranges_mujoco(self) -> np.ndarray:
-        """MuJoCo's rangefinders, evaluated now (negative = nothing seen -> ir_range)."""
-        m, d = self.model, self.data
+        """MuJoCo's rangefinders of the full model (:meth:`visual`) posed at the current state,
+        evaluated now (negative = nothing seen -> ir_range)."""
+        m, d = self.visual()
         m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
         try:
             mujoco.mj_sensorPos(m, d)
         finally:
             m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
-        r = d.sensordata[self._sensadr].copy()
+        r = d.sensordata[self._full()[3]].copy()
         r[r < 0] = self.ir_range
         return np.minimum(r, self.ir_range)
+
+
+def ir_site_frames() -> tuple[np.ndarray, np.ndarray]:
+    """(8, 3) positions and (8, 4) unit quaternions of the IR sites in the body frame, as
+    MuJoCo compiles them (the same for every robot). Cached."""
+    global _SITE_FRAMES
+    if _SITE_FRAMES is None:
+        spec = mujoco.MjSpec()
+        spec.compiler.degree = False
+        robot.add_robot(spec, 0, 0.0, 0.0, 0.0, "planar", robot.IR_RANGE_DEFAULT)
+        m = spec.compile()
+        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"r0_ir{k}")
+               for k in range(robot.N_IR)]
+        _SITE_FRAMES = (m.site_pos[ids].copy(), m.site_quat[ids].copy())
+    return _SITE_FRAMES
+
+
+_SITE_FRAMES = None
+
+
+def pose_sites(xpos, xmat, xquat, site_pos, site_quat) -> tuple[np.ndarray, np.ndarray]:
+    """World (x, y) of sites fixed on bodies, as ``mj_kinematics`` computes them.
+
+    xpos (N, 3), xmat (N, 9), xquat (N, 4): the bodies' poses; site_pos (K, 3), site_quat
+    (K, 4): the sites in the body frame. Returns (N, K, 2) positions (``site_xpos[..., :2]``)
+    and (N, K, 2) x, y of the site z axes (``site_xmat[..., [2, 5]]``), with the operations
+    of MuJoCo's ``mj_local2Global`` in its order (``mju_mulMatVec3`` + ``mju_addTo3``;
+    ``mju_mulQuat``, ``mju_quat2Mat``), so the same bits for bodies rotated about z only
+    (planar robots; tests/world/test_physics_model.py checks it against MuJoCo)."""
+    m = xmat[:, None, :]
+    p = xpos[:, None, :]
+    v0, v1, v2 = site_pos[:, 0], site_pos[:, 1], site_pos[:, 2]
+    x = m[..., 0] * v0 + m[..., 1] * v1 + m[..., 2] * v2 + p[..., 0]
+    y = m[..., 3] * v0 + m[..., 4] * v1 + m[..., 5] * v2 + p[..., 1]
+    a = xquat[:, None, :]
+    a0, a1, a2, a3 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    b0, b1, b2, b3 = site_quat[:, 0], site_quat[:, 1], site_quat[:, 2], site_quat[:, 3]
+    q0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3
+    q1 = a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2
+    q2 = a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1
+    q3 = a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0
+    zx = 2 * (q1 * q3 + q0 * q2)
+    zy = 2 * (q2 * q3 - q0 * q1)
+    return np.stack([x, y], axis=-1), np.stack([zx, zy], axis=-1)

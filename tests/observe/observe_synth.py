@@ -159,6 +159,10 @@ class TinyWorld:
         self.data = mujoco.MjData(self.model)
         self._mujoco = mujoco
 
+    def visual(self):
+        """(model, data) to draw, as ``World.visual``."""
+        return self.model, self.data
+
     def set_poses(self, poses: np.ndarray) -> None:
         self.data.mocap_pos[:, :2] = poses[:, :2]
         yaw = poses[:, 2]

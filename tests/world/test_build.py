@@ -58,4 +58,6 @@ def test_memory_covers_the_measured_use():
     assert world.model.narena == arena.memory_bytes(300, "planar")
     assert world.data.maxuse_arena < world.model.narena / 4
     # sensors are disabled only in the compiled model, not in the spec (its MJCF)
-    assert not world._spec.option.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR
+    spec, full, _, _ = world._full()
+    assert not spec.option.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR
+    assert full.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR

@@ -44,7 +44,7 @@ def test_template_matches_code_built_robot(fidelity):
     tpl = mujoco.MjModel.from_xml_path(str(MODELS / f"robot_{fidelity}.xml"))
     world = World(WorldConfig(n_robots=1, fidelity=fidelity, walls=False, arena_size=(1, 1)),
                   np.random.default_rng(0))
-    m = world.model
+    m = world.visual()[0]  # the full model (the physics model lacks the visual-only parts)
     for name in ["shell"] + (["left_wheel", "right_wheel"] if fidelity == "wheeled" else []):
         a, b = tpl.geom(name), m.geom("r0_" + name)
         np.testing.assert_allclose(a.size, b.size, atol=1e-9)
