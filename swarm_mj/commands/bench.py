@@ -165,7 +165,7 @@ def bare_physics_seconds(world, steps: int) -> float:
 
 
 def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
-                  ticks: int = 50, warmup: int = 10) -> dict:
+                  ticks: int = 50, warmup: int = 10, overrides: tuple[str, ...] = ()) -> dict:
     """The whole-model figure for ``n`` robots, as a dict (the ``--json`` object).
 
     Keys: ``n``, ``fidelity``, ``arena_m`` (side), ``ticks``, ``robot_s_per_s``,
@@ -177,7 +177,8 @@ def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
     import resource
 
     t0 = time.perf_counter()
-    trial, side = model_trial(n, experiment, overrides=(f"world.fidelity={fidelity}",))
+    trial, side = model_trial(n, experiment,
+                              overrides=(*overrides, f"world.fidelity={fidelity}"))
     build = time.perf_counter() - t0
     for _ in range(warmup):
         trial.tick()
@@ -216,7 +217,8 @@ def bench_model(args: argparse.Namespace):
                f"{'ratio':>5} {'links':>5} {'maxrss MB':>9}")
     for fidelity in args.fidelity:
         for n in args.robots:
-            r = measure_model(n, fidelity, args.experiment, args.ticks, args.warmup)
+            r = measure_model(n, fidelity, args.experiment, args.ticks, args.warmup,
+                              tuple(args.set))
             if args.json:
                 yield json.dumps(r)
                 continue
@@ -260,6 +262,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="timed ticks per model figure (default 50)")
     p.add_argument("--warmup", type=int, default=10,
                    help="untimed ticks before them (default 10)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="model benchmark: override an experiment key (repeatable)")
     p.add_argument("--json", action="store_true",
                    help="with --only model: one JSON object per figure on stdout")
     p.set_defaults(func=main)
