@@ -71,6 +71,9 @@ class World:
             self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
             self._act = np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
                                  axis=1).reshape(n, 3)
+            packed = np.arange(3 * n).reshape(n, 3)
+            self._packed = (m.nq == m.nu == 3 * n and np.array_equal(self._q, packed)
+                            and np.array_equal(self._act, packed))
         else:
             self._site = np.stack([ids(mujoco.mjtObj.mjOBJ_SITE, f"r{{}}_ir{k}")
                                    for k in range(robot.N_IR)], axis=1).reshape(n, robot.N_IR)
@@ -162,14 +165,22 @@ class World:
         if self.cfg.fidelity == "planar":
             v = self.wheel_radius * (w[:, 0] + w[:, 1]) / 2
             om = self.wheel_radius * (w[:, 1] - w[:, 0]) / self.axle_track
-            qyaw = self._q[:, 2]
-            ax, ay = self._act[:, 0], self._act[:, 1]
-            d.ctrl[self._act[:, 2]] = om
-            for _ in range(self.cfg.substeps):
-                yaw = d.qpos[qyaw]
-                d.ctrl[ax] = v * np.cos(yaw)
-                d.ctrl[ay] = v * np.sin(yaw)
-                mujoco.mj_step(m, d)
+            if self._packed:  # robot i's joints and actuators at 3i, 3i+1, 3i+2: views
+                ctrl, yaw = d.ctrl.reshape(-1, 3), d.qpos.reshape(-1, 3)[:, 2]
+                ctrl[:, 2] = om
+                for _ in range(self.cfg.substeps):
+                    np.multiply(v, np.cos(yaw), out=ctrl[:, 0])
+                    np.multiply(v, np.sin(yaw), out=ctrl[:, 1])
+                    mujoco.mj_step(m, d)
+            else:
+                qyaw = self._q[:, 2]
+                ax, ay = self._act[:, 0], self._act[:, 1]
+                d.ctrl[self._act[:, 2]] = om
+                for _ in range(self.cfg.substeps):
+                    yaw = d.qpos[qyaw]
+                    d.ctrl[ax] = v * np.cos(yaw)
+                    d.ctrl[ay] = v * np.sin(yaw)
+                    mujoco.mj_step(m, d)
         else:
             d.ctrl[self._act[:, 0]] = w[:, 0]
             d.ctrl[self._act[:, 1]] = w[:, 1]

@@ -83,3 +83,17 @@ def test_the_physics_model_has_no_visual_only_geoms():
     robot_geoms = [g for g in range(m.ngeom) if m.body_weldid[m.geom_bodyid[g]] != 0]
     assert len(robot_geoms) == 10 and m.nsite == 0
     assert all(m.geom_contype[g] or m.geom_conaffinity[g] for g in robot_geoms)
+
+
+def test_packed_planar_step_equals_the_indexed_one():
+    """``World.step`` (planar) writes the controls through (N, 3) views when robot i's joints
+    and actuators sit at 3i..3i+2; the indexed path it replaces gives the same bits."""
+    a, b = _world("planar", n=30, seed=4), _world("planar", n=30, seed=4)
+    assert a._packed
+    b._packed = False
+    speeds = np.random.default_rng(3).uniform(-1, 1, (30, 2)) * a.max_wheel_speed
+    for _ in range(20):
+        a.step(speeds)
+        b.step(speeds)
+        assert np.array_equal(a.data.qpos, b.data.qpos)
+        assert np.array_equal(a.data.ctrl, b.data.ctrl)
