@@ -16,7 +16,7 @@
 -->
 <mujoco model="psiswarm_planar">
   <compiler angle="radian"/>
-  <option timestep="0.01" integrator="implicitfast" gravity="0 0 0"/>
+  <option timestep="0.02" integrator="implicitfast" gravity="0 0 0"/>
   <default>
     <default class="psiswarm">
       <geom contype="2" conaffinity="2" condim="3" friction="0.5 0.005 0.0001" rgba="0.15 0.15 0.18 1"/>

@@ -9,8 +9,11 @@ from swarm_mj.errors import UserError
 
 FIDELITIES = ("planar", "wheeled")
 IR_MODES = ("fast", "mujoco")
-#: Physics timestep per fidelity when ``WorldConfig.timestep`` is None (seconds).
-DEFAULT_TIMESTEP = {"planar": 0.01, "wheeled": 0.004}
+#: Physics timestep per fidelity when ``WorldConfig.timestep`` is None (seconds). Planar
+#: 0.02 s (5 steps per 0.1 s tick): the velocity actuators are integrated implicitly
+#: (implicitfast), and over 6 s of random driving with collisions the poses stay within
+#: ~1 mm of those at 0.01 s (docs/performance.md); half the physics time.
+DEFAULT_TIMESTEP = {"planar": 0.02, "wheeled": 0.004}
 
 
 def _bad(where: str, found: object, expected: str) -> UserError:
@@ -55,7 +58,7 @@ class WorldConfig:
         placement_size: (w, h) of the region, centred on the origin, that the robots' discs
             are placed in; None = the arena minus a 0.01 m margin on each side.
         ir_range: IR rangefinder cutoff, metres (nothing seen reads ``ir_range``).
-        timestep: physics timestep, s; None = 0.01 (planar) or 0.004 (wheeled).
+        timestep: physics timestep, s; None = 0.02 (planar) or 0.004 (wheeled).
         control_period: seconds advanced by one ``World.step``; a multiple of the timestep.
         ir_mode: ``"fast"`` (culled analytic ray cast) or ``"mujoco"`` (the rangefinders).
     """
