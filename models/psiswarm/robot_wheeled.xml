@@ -16,7 +16,7 @@
 -->
 <mujoco model="psiswarm_wheeled">
   <compiler angle="radian"/>
-  <option timestep="0.004" integrator="implicitfast"/>
+  <option timestep="0.01" integrator="implicitfast"/>
   <default>
     <default class="psiswarm">
       <geom contype="2" conaffinity="2" condim="3" friction="0.5 0.005 0.0001" rgba="0.15 0.15 0.18 1"/>
@@ -60,11 +60,11 @@
       <site name="ir6" class="ir" pos="0.031740 -0.043687 0.035" zaxis="0.587785 -0.809017 0"/>
       <site name="ir7" class="ir" pos="0.051357 -0.016687 0.035" zaxis="0.951057 -0.309017 0"/>
       <body name="left_wheel" pos="0 0.045 0.015" zaxis="0 1 0">
-        <joint name="left" type="hinge" axis="0 0 1" armature="0.00001"/>
+        <joint name="left" type="hinge" axis="0 0 1" armature="0.0001"/>
         <geom name="left_wheel" class="wheel"/>
       </body>
       <body name="right_wheel" pos="0 -0.045 0.015" zaxis="0 1 0">
-        <joint name="right" type="hinge" axis="0 0 1" armature="0.00001"/>
+        <joint name="right" type="hinge" axis="0 0 1" armature="0.0001"/>
         <geom name="right_wheel" class="wheel"/>
       </body>
     </body>

@@ -12,8 +12,10 @@ IR_MODES = ("fast", "mujoco")
 #: Physics timestep per fidelity when ``WorldConfig.timestep`` is None (seconds). Planar
 #: 0.02 s (5 steps per 0.1 s tick): the velocity actuators are integrated implicitly
 #: (implicitfast), and over 6 s of random driving with collisions the poses stay within
-#: ~1 mm of those at 0.01 s (docs/performance.md); half the physics time.
-DEFAULT_TIMESTEP = {"planar": 0.02, "wheeled": 0.004}
+#: ~1 mm of those at 0.01 s (docs/performance.md); half the physics time. Wheeled 0.01 s
+#: (10 steps per tick; 0.02 s is unstable at the wheel-floor contacts), with the wheel
+#: servo slowed to match (``robot.WHEEL_ARMATURE``).
+DEFAULT_TIMESTEP = {"planar": 0.02, "wheeled": 0.01}
 
 
 def _bad(where: str, found: object, expected: str) -> UserError:
@@ -58,7 +60,7 @@ class WorldConfig:
         placement_size: (w, h) of the region, centred on the origin, that the robots' discs
             are placed in; None = the arena minus a 0.01 m margin on each side.
         ir_range: IR rangefinder cutoff, metres (nothing seen reads ``ir_range``).
-        timestep: physics timestep, s; None = 0.02 (planar) or 0.004 (wheeled).
+        timestep: physics timestep, s; None = 0.02 (planar) or 0.01 (wheeled).
         control_period: seconds advanced by one ``World.step``; a multiple of the timestep.
         ir_mode: ``"fast"`` (culled analytic ray cast) or ``"mujoco"`` (the rangefinders).
     """

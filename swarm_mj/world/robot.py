@@ -52,6 +52,11 @@ CASTER_X = 0.04
 KV_PLANAR_XY = 25.0
 KV_PLANAR_YAW = 0.04
 KV_WHEEL = 0.02
+#: Wheel hinge armature, kg m^2. With KV_WHEEL the wheel servo's time constant is
+#: (armature + wheel inertia) / KV_WHEEL ~ 5.5 ms: well under the 0.1 s control period, and
+#: not far under the 0.01 s wheeled timestep (at 1e-5, 0.55 ms, the servo made the robots
+#: creep at 0.01 s; they came to rest only at 0.004 s).
+WHEEL_ARMATURE = 1e-4
 
 #: Collision bits: contype/conaffinity 1 = floor contacts, 2 = robot/wall/obstacle contacts.
 FLOOR_BIT = 1
@@ -201,7 +206,7 @@ def _add_wheels_and_casters(spec, body, p) -> None:
         wheel = body.add_body(name=f"{p}{side}_wheel", pos=[0, sy * AXLE_TRACK / 2,
                               WHEEL_RADIUS], quat=wheel_quat)
         wheel.add_joint(name=p + side, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
-                        armature=1e-5)
+                        armature=WHEEL_ARMATURE)
         wheel.add_geom(name=f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
                        size=[WHEEL_RADIUS, WHEEL_RADIUS, WHEEL_HALF_WIDTH],
                        contype=FLOOR_BIT, conaffinity=FLOOR_BIT, condim=3,
