@@ -112,7 +112,8 @@ MODEL_STAGES = (("sense", "world", "ir_ranges"),
 
 
 def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
-    """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds)``. The stage
+    """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds)``, and the
+    process CPU seconds of the ticks in ``spent["cpu"]``. The stage
     functions are wrapped on the instances (and ``pruned_delaunay`` in the simulation
     module) for the run only; "other" is the rest of ``Trial.tick``."""
     import swarm_mj.simulation as sim
@@ -136,16 +137,18 @@ def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
             obj = getattr(trial, owner)
             setattr(obj, attr, timed(name, getattr(obj, attr)))
     try:
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         for _ in range(ticks):
             trial.tick()
         total = time.perf_counter() - t0
+        cpu = time.process_time() - c0
     finally:
         sim.pruned_delaunay = saved
         for _, owner, attr in MODEL_STAGES:
             if owner is not None:
                 delattr(getattr(trial, owner), attr)
     spent["other"] = total - sum(spent.values())
+    spent["cpu"] = cpu
     return spent, total
 
 
@@ -169,7 +172,8 @@ def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
     """The whole-model figure for ``n`` robots, as a dict (the ``--json`` object).
 
     Keys: ``n``, ``fidelity``, ``arena_m`` (side), ``ticks``, ``robot_s_per_s``,
-    ``ms_per_tick``, ``stages`` (ms per tick by stage, :data:`MODEL_STAGES` + "other"),
+    ``ms_per_tick``, ``cpu_ms_per_tick`` (process CPU time: steadier than wall time on a
+    shared machine), ``stages`` (ms per tick by stage, :data:`MODEL_STAGES` + "other"),
     ``physics_ms_per_tick`` (the bare ``mj_step`` loop), ``physics_ratio`` (the whole model's
     wall time over that of the bare loop, same model, same number of steps, same run),
     ``peak_rss_mb`` (``ru_maxrss`` of the process so far), ``build_s`` (Trial construction,
@@ -191,6 +195,7 @@ def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
         "n": n, "fidelity": fidelity, "arena_m": round(side, 4), "ticks": ticks,
         "robot_s_per_s": n * sim / total,
         "ms_per_tick": total / ticks * 1e3,
+        "cpu_ms_per_tick": spent["cpu"] / ticks * 1e3,
         "stages": {k: spent[k] / ticks * 1e3 for k in names},
         "physics_ms_per_tick": bare / ticks * 1e3,
         "physics_ratio": total / bare,
@@ -210,10 +215,10 @@ def bench_model(args: argparse.Namespace):
     names = [name for name, _, _ in MODEL_STAGES] + ["other"]
     if not args.json:
         yield (f"whole model (Trial.tick of {args.experiment}, {args.ticks} ticks after "
-               f"{args.warmup} warm-up; ms per tick by stage; ratio = total / bare mj_step "
-               "loop):")
+               f"{args.warmup} warm-up; ms per tick by stage; cpu = process CPU ms per tick; "
+               "ratio = total / bare mj_step loop):")
         yield ("  " + f"{'fidelity':8} {'N':>6} {'arena m':>7} {'build s':>7} {'comp s':>6} "
-               + " ".join(f"{n:>7}" for n in names) + f" {'total':>7} {'robot-s/s':>9} "
+               + " ".join(f"{n:>7}" for n in names) + f" {'total':>7} {'cpu':>7} {'robot-s/s':>9} "
                f"{'ratio':>5} {'links':>5} {'maxrss MB':>9}")
     for fidelity in args.fidelity:
         for n in args.robots:
@@ -224,7 +229,8 @@ def bench_model(args: argparse.Namespace):
                 continue
             yield ("  " + f"{fidelity:8} {n:6d} {r['arena_m']:7.2f} {r['build_s']:7.2f} "
                    f"{r['compile_s']:6.2f} " + " ".join(f"{r['stages'][k]:7.2f}" for k in names)
-                   + f" {r['ms_per_tick']:7.2f} {r['robot_s_per_s']:9.0f} "
+                   + f" {r['ms_per_tick']:7.2f} {r['cpu_ms_per_tick']:7.2f} "
+                   f"{r['robot_s_per_s']:9.0f} "
                    f"{r['physics_ratio']:5.2f} {r['links']:5d} {r['peak_rss_mb']:9.0f}")
 
 

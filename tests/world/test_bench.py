@@ -8,8 +8,8 @@ import pytest
 from swarm_mj.cli import main
 from swarm_mj.commands.bench import MODEL_STAGES
 
-KEYS = {"n", "fidelity", "robot_s_per_s", "ms_per_tick", "stages", "peak_rss_mb", "build_s",
-        "compile_s", "physics_ratio"}
+KEYS = {"n", "fidelity", "robot_s_per_s", "ms_per_tick", "cpu_ms_per_tick", "stages",
+        "peak_rss_mb", "build_s", "compile_s", "physics_ratio"}
 
 
 @pytest.mark.parametrize("fidelity", ["planar", "wheeled"])
@@ -28,7 +28,7 @@ def test_model_json_has_the_keys(capsys, fidelity):
         assert r["ms_per_tick"] == pytest.approx(sum(r["stages"].values()))
         assert r["robot_s_per_s"] == pytest.approx(n * 0.1 / (r["ms_per_tick"] / 1e3))
         assert 0 < r["compile_s"] < r["build_s"]
-        assert r["peak_rss_mb"] > 10
+        assert r["peak_rss_mb"] > 10 and r["cpu_ms_per_tick"] > 0
         assert r["physics_ratio"] > 0 and r["physics_ms_per_tick"] > 0
 
 
