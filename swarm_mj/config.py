@@ -109,6 +109,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                 "structure: of a robot with an open closing port; partners: an open closing "
                 "C_out to an open C_in",
         ),
+        "closing_make_way": Key(
+            "float", 0.0, low=0.0,
+            doc="closing links: a robot standing between two closing partners (inside the "
+                "circle on them) drifts off their line at this speed, m/s (0 = off)",
+        ),
         "cutoff_band": Key(
             "float", 0.0, low=0.0,
             doc="springs that are not links fade to zero over this band below D, m (0 = cut at D)",

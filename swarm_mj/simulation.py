@@ -29,6 +29,7 @@ from swarm_mj import __version__
 from swarm_mj.config import ExperimentConfig
 from swarm_mj.controller import DriveParams, FlockController, MotionParams, Sensing
 from swarm_mj.controller.bending import chain_triples
+from swarm_mj.controller.closing_motion import closing_partners, make_way
 from swarm_mj.controller.local_stop import LocalStop
 from swarm_mj.controller.spring_pairs import ConnectionMemory, pairs_in_range
 from swarm_mj.errors import RunError, UserError
@@ -304,6 +305,7 @@ class Trial:
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
+            drift=self._make_way(poses, edges, inside),
         )
         wheels, self.last_forces = self.controller.step(sensing)
         wheels = self.sensor_noise.wheels(wheels)
@@ -318,6 +320,17 @@ class Trial:
             links=len(links), structure_size=int(inside.sum()), phenotype=self._phenotype,
             settled=self.settled(), faults=len(struck),
         )
+
+    def _make_way(self, poses: np.ndarray, edges: np.ndarray, inside: np.ndarray):
+        """(N, 2) world-frame drifts of ``motion.closing_make_way``, or None when off
+        (:mod:`swarm_mj.controller.closing_motion`)."""
+        speed = self.cfg.motion.closing_make_way
+        if speed <= 0.0 or not self.genome.closing:
+            return None
+        g = self.growth
+        pairs = closing_partners(self.genome, inside & ~g.silent, g.grad, g.in_state,
+                                 g.out_state)
+        return make_way(poses[:, :2], edges, pairs, speed)
 
     def _centre(self, poses: np.ndarray) -> np.ndarray:
         """(2,) the flock centre the camera reports: mean of the robots in the arena."""

@@ -102,7 +102,8 @@ CASES = [
     ("loss-above-range", exp(extra="loss = 1.5\n"), RUN,
      E + "motion.loss: found an unknown key, expected one of springs, search, k_att, L_att, "
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
-     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, cutoff_band, "
+     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
+     "cutoff_band, "
      "structure_ignores_free, structure_repulsion_only, k_bend, spring_range, "
      "connection_memory", 2),
     ("loss-out-of-range", exp("cutoff = 0.432", "cutoff = 0.432\nloss = 1.5"), RUN,
@@ -170,7 +171,8 @@ CASES = [
     ("set-misspelt", exp(), RUN + ["--set", "motion.katt=1"],
      E + "motion.katt: found an unknown key, expected one of springs, search, k_att, L_att, "
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
-     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, cutoff_band, "
+     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
+     "cutoff_band, "
      "structure_ignores_free, structure_repulsion_only, k_bend, spring_range, "
      "connection_memory (did you mean 'k_att'?)", 2),
     ("set-bad-value", exp(), RUN + ["--set", "world.n_robots=many"],

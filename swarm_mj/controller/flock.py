@@ -121,6 +121,8 @@ class RobotView:
         bend: (b, 3, 2) for each chain triple it belongs to, the positions of the triple's
             parent, middle and child relative to it, m (:mod:`swarm_mj.controller.bending`).
         bend_weight: (b,) its share of each triple's term (1 = middle, -1/2 = an end).
+        drift: (2,) an extra drift velocity it chose, robot frame, m/s
+            (:mod:`swarm_mj.controller.closing_motion`), or None.
     """
 
     rel: np.ndarray
@@ -135,6 +137,7 @@ class RobotView:
     nbr_call: np.ndarray | None = None
     bend: np.ndarray | None = None
     bend_weight: np.ndarray | None = None
+    drift: np.ndarray | None = None
 
 
 @dataclass
@@ -153,6 +156,8 @@ class Sensing:
         calls: (N,) int, call hop counts (module docs); None = no call drift.
         bend: (B, 3) int rows (robot, parent, child) of chain triples
             (:func:`swarm_mj.controller.bending.chain_triples`); None = no bending.
+        drift: (N, 2) extra drift velocities, world frame, m/s, added to the call drift
+            (:mod:`swarm_mj.controller.closing_motion`); None = none.
     """
 
     poses: np.ndarray
@@ -165,6 +170,7 @@ class Sensing:
     centre: np.ndarray
     calls: np.ndarray | None = None
     bend: np.ndarray | None = None
+    drift: np.ndarray | None = None
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -352,6 +358,7 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
         nbr_call=None if s.calls is None else s.calls[nbrs].copy(),
         bend=None if s.bend is None else _bend_view(s, i)[0],
         bend_weight=None if s.bend is None else _bend_view(s, i)[1],
+        drift=None if s.drift is None else to_robot_frame(s.drift[i:i + 1], s.poses[i, 2:3])[0],
     )
 
 
@@ -394,6 +401,8 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
         if lowest is not None and driven[0]:
             j = lowest
             drift = drift_towards(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
+    if view.drift is not None:
+        drift = view.drift[None] if drift is None else drift + view.drift[None]
     guide = view.centre[None]
     if p.call_guidance and lowest is not None:
         guide = view.rel[lowest:lowest + 1]
@@ -454,6 +463,9 @@ class FlockController:
             if p.call_guidance:
                 guide = centre_dir.copy()
                 guide[who] = rel[rows]
+        if s.drift is not None:
+            extra = to_robot_frame(s.drift, yaw)
+            drift = extra if drift is None else drift + extra
         wheels, self.mode, self.timer, self.patience = behaviour(
             force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
             self.patience, guide)

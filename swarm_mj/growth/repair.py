@@ -19,6 +19,14 @@ heard each of its link partners, and the rules an agent applies to its own recor
   lives, and blocks it for good once the recruiter is dead). A recruiter that had committed
   then holds a link its child does not: it hears no BEAT and gives it up in turn.
 
+Closing links (:mod:`.closing`) carry no gradient, so their recruiter sends a ``BEAT``
+to its closing child as well (the child hears its partner over every link), and a closing
+link is never the agent's place in the tree: a closing acceptor whose recruiter falls
+silent or sends ``RELEASE`` gives up that closing link only (its port opens again, the
+genome decides), it does not dissolve. Without these two rules a finished loop with repair
+on would lose its closing link after ``timeout`` steps, and the acceptor (the seed, in a
+ring) would dissolve with it.
+
 A lost ``RELEASE`` costs nothing but time: the released child hears no ``GRAD`` any more
 and gives the link up after ``timeout`` itself. Every rule reads and writes one agent's own
 record, so the protocol stays local. The seed never dissolves (it has no parent); a dead
@@ -66,22 +74,39 @@ class Repair:
 
     # ------------------------------------------------------------------ per step
     def beats(self, g: Growth, now: int) -> None:
-        """Every live child sends a heartbeat to each of its parents."""
+        """Every live child sends a heartbeat to each of its parents; every live closing
+        recruiter one to each of its closing children (no gradient travels there)."""
         for i in sorted(g.child_agents()):
             if g.silent[i]:
                 continue
             for par, port, rid in g.agent(i).in_links:
                 g.send(now, BEAT, i, par, port, rid)
+        if not g.genome.closing:
+            return
+        for i in sorted(g.linked_agents()):
+            if g.silent[i]:
+                continue
+            for child, port, rid in g.agent(i).out_links:
+                if port in g.genome.closing:
+                    g.send(now, BEAT, i, child, port, rid)
 
     def on_message(self, g: Growth, i: int, kind: str, src: int, port: int, now: int) -> None:
         """Agent ``i`` received a BEAT or RELEASE (GRAD goes through :meth:`heard`)."""
         me = g.agent(i)
+        closing = port in g.genome.closing
         if kind == BEAT:
             if any(c == src and p == port for c, p, _ in me.out_links):
                 self.heard(i, src, port, OUT, now)
+            if closing and any(par == src and p == port for par, p, _ in me.in_links):
+                self.heard(i, src, port, IN, now)  # the closing recruiter's beat
         elif kind == RELEASE:
-            if any(par == src and p == port for par, p, _ in me.in_links):
-                self.dissolve(g, i, now, f"released by {src}")
+            for par, p, rid in list(me.in_links):
+                if par == src and p == port:
+                    if closing:
+                        self._drop_parent(g, i, par, port, rid)
+                    else:
+                        self.dissolve(g, i, now, f"released by {src}")
+                    break
 
     def check(self, g: Growth, now: int) -> None:
         """Every live agent gives up the links whose partner has been silent too long."""
@@ -95,8 +120,11 @@ class Repair:
             if g.silent[i]:
                 continue
             me = g.agent(i)
-            for par, port, _ in list(me.in_links):
+            for par, port, rid in list(me.in_links):
                 if self._silent_for(i, par, port, IN, now) > self.timeout:
+                    if port in g.genome.closing:  # not its place in the tree
+                        self._drop_parent(g, i, par, port, rid)
+                        continue
                     self.dissolve(g, i, now, f"parent {par} silent")
                     break
             else:
@@ -123,6 +151,18 @@ class Repair:
         self.given_up += 1
         g.links_changed(i)
         g.events.append(f"repair: {i} gives up link {g.genome.port_names[port]} {child}<-{i}")
+
+    def _drop_parent(self, g: Growth, i: int, par: int, port: int, rid: int) -> None:
+        """Agent ``i`` gives up its closing in-link from ``par`` on ``port``."""
+        me = g.agent(i)
+        me.in_links.remove((par, port, rid))
+        g.in_count[i, port] -= 1
+        if g.in_state[i, port] == BUSY:
+            g.in_state[i, port] = OPEN  # the genome decides at the next step
+        self.last_heard.pop((i, par, port, IN), None)
+        self.given_up += 1
+        g.links_changed(i)
+        g.events.append(f"repair: {i} gives up link {g.genome.port_names[port]} {i}<-{par}")
 
     def dissolve(self, g: Growth, i: int, now: int, why: str) -> None:
         """Agent ``i`` leaves the structure: releases its children, drops every link and

@@ -221,3 +221,64 @@ def test_closing_protocol_over_1000_random_graphs_with_loss_and_duplication():
             check_closing_invariants(gr)
         closed += any(p in genome.closing for _, _, p in gr.links().tolist())
     assert closed > 250  # the checks saw many closing links
+
+
+# Self-repair (docs/resilience.md) with closing links: no gradient travels along a closing
+# link, so the recruiter's BEAT is what the acceptor hears, and a closing link is given up,
+# never dissolved over (the acceptor keeps its place in the tree).
+
+def grow_with_repair(name, params, n=12, loss=0.3, timeout=10):
+    g = load_genome(name, params)
+    target = target_structure(g)
+    gr = Growth(g, n, Medium(np.random.default_rng(0), loss=loss), repair_timeout=timeout)
+    graph = complete_graph(n)
+    for _ in range(2000):
+        gr.step(graph)
+        if classify(g, gr.live_links(), gr.grad, 0, target=target) == "match":
+            return g, target, gr, graph
+    raise AssertionError(f"{name} did not match with repair on")
+
+
+@pytest.mark.parametrize("name,params", [("ring", {"xN": 6}), ("ladder", {"xN": 4})])
+def test_closing_links_are_kept_by_repair(name, params):
+    g, target, gr, graph = grow_with_repair(name, params)
+    for _ in range(300):  # 30 timeouts: a closing link that nobody heard would be gone
+        gr.step(graph)
+        assert classify(g, gr.live_links(), gr.grad, 0, target=target) == "match"
+    assert gr.repair.given_up == 0 and gr.repair.dissolved == 0
+
+
+def _regrows(g, target, gr, graph, steps=2000):
+    events = []
+    for _ in range(steps):
+        gr.step(graph)
+        events += gr.events
+        assert gr.consistency_errors() == [] or gr.repair_pending()
+        if (classify(g, gr.live_links(), gr.grad, 0, target=target) == "match"
+                and not gr.repair_pending()):
+            return events
+    raise AssertionError("the ring did not close again")
+
+
+def test_a_dead_tip_gives_up_the_closing_link_and_the_ring_closes_again():
+    g, target, gr, graph = grow_with_repair("ring", {"xN": 6}, loss=0.0)
+    c = g.port_names.index("C")
+    tip = int(next(j for j, i, p in gr.links().tolist() if p == c))
+    gr.silence(tip)
+    events = _regrows(g, target, gr, graph)
+    assert f"repair: 0 gives up link C 0<-{tip}" in events
+    assert not any(e.startswith("repair: 0 dissolves") for e in events)  # the seed stays
+    assert tip not in gr.live_links()[:, :2]
+
+
+def test_a_released_closing_link_is_given_up_not_dissolved_over():
+    # the tip's parent dies: the tip dissolves and RELEASEs its closing child, the seed
+    g, target, gr, graph = grow_with_repair("ring", {"xN": 6}, loss=0.0)
+    c = g.port_names.index("C")
+    tip = int(next(j for j, i, p in gr.links().tolist() if p == c))
+    parent = int(next(j for j, i, p in gr.links().tolist() if i == tip and p != c))
+    gr.silence(parent)
+    events = _regrows(g, target, gr, graph)
+    assert any(e.startswith(f"repair: {tip} dissolves") for e in events)
+    assert f"repair: 0 gives up link C 0<-{tip}" in events
+    assert not any(e.startswith("repair: 0 dissolves") for e in events)
