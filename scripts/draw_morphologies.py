@@ -1,14 +1,19 @@
-"""Draw the static growth of the morphology presets: docs/images/morph_static.png.
+"""Draw the morphology presets: docs/images/morph_static.png and morph_mobile.png.
 
-Each panel: agents on a pruned Delaunay graph (connections grey), the links grown with 30 %
-message loss (coloured by port type, as in the videos), the seed circled. Where the shape
-does not fit the random placement (a loop whose ends are not neighbours), the panel shows
-the growth on a complete graph instead, drawn with a force-directed layout of its links.
+Static (default): each panel shows agents on a pruned Delaunay graph (connections grey),
+the links grown with 30 % message loss (coloured by port type, as in the videos), the seed
+circled. Where the shape does not fit the random placement (a loop whose ends are not
+neighbours), the panel shows the growth on a complete graph instead, drawn with a
+force-directed layout of its links.
 
-    .venv/bin/python scripts/draw_morphologies.py
+Mobile (``--mobile``): the final state of each ``experiments/morph_<preset>.toml`` run,
+seed 0 (planar): robots (green: in the structure), connections grey, links by port type.
+
+    .venv/bin/python scripts/draw_morphologies.py [--mobile]
 """
 
 import math
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -18,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
 import numpy as np  # noqa: E402
 
+from swarm_mj.config import load_experiment  # noqa: E402
 from swarm_mj.growth import (  # noqa: E402
     Growth,
     Medium,
@@ -29,6 +35,9 @@ from swarm_mj.growth import (  # noqa: E402
 )
 from swarm_mj.observe.colors import PORT_RGB  # noqa: E402
 from swarm_mj.seeding import trial_rngs  # noqa: E402
+from swarm_mj.simulation import run_trial  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
 
 PRESETS = [("ring", {"xN": 6}), ("star", {"xN": 3}), ("binary_tree", {"d": 2}),
            ("ladder", {"xN": 4}), ("footed_creature", {"xN": 5, "yN": 3}),
@@ -87,10 +96,58 @@ def main():
         ax.set_xticks([])
         ax.set_yticks([])
     fig.tight_layout()
-    out = Path(__file__).resolve().parents[1] / "docs" / "images" / "morph_static.png"
+    out = ROOT / "docs" / "images" / "morph_static.png"
+    fig.savefig(out, dpi=80)
+    print(out)
+
+
+class LastFrame:
+    """A sink that keeps the run's last frame (and its scene)."""
+
+    last_frame_only = True
+
+    def start(self, scene):
+        self.scene = scene
+
+    def record(self, frame):
+        self.frame = frame
+
+    def close(self, summary):
+        pass
+
+
+def mobile(seed: int = 0):
+    fig, axes = plt.subplots(2, 3, figsize=(9, 6.4))
+    for ax, (name, _) in zip(axes.ravel(), PRESETS, strict=True):
+        cfg = load_experiment(ROOT / "experiments" / f"morph_{name}.toml")
+        sink = LastFrame()
+        m = run_trial(cfg, seed, observers=[sink])
+        f, r = sink.frame, sink.scene.robot_radius
+        xy = f.poses[:, :2]
+        members = sorted({0} | {int(a) for a in f.links[:, :2].ravel()})
+        for a, b in f.connections:
+            ax.plot(*xy[[a, b]].T, color="0.85", lw=0.6, zorder=1)
+        for a, b, p in f.links.tolist():
+            ax.plot(*xy[[a, b]].T, color=PORT_RGB[p % len(PORT_RGB)] / 255, lw=2.5, zorder=3)
+        for k in range(len(xy)):
+            ax.add_patch(plt.Circle(xy[k], r, color="tab:green" if k in members else "0.6",
+                                    alpha=0.6, zorder=2))
+        w, h = cfg.world.arena_size
+        ax.add_patch(plt.Rectangle((-w / 2, -h / 2), w, h, fill=False, lw=0.8))
+        t = m["t_complete_s"]
+        done = f"complete at {t:.1f} s" if t is not None else "not complete"
+        ax.set_title(f"{cfg.name}, seed {seed}: {m['phenotype']}\n{cfg.world.n_robots} "
+                     f"robots, {done}", fontsize=8)
+        ax.set_xlim(-w / 2 - 0.02, w / 2 + 0.02)
+        ax.set_ylim(-h / 2 - 0.02, h / 2 + 0.02)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    out = ROOT / "docs" / "images" / "morph_mobile.png"
     fig.savefig(out, dpi=80)
     print(out)
 
 
 if __name__ == "__main__":
-    main()
+    mobile() if "--mobile" in sys.argv[1:] else main()

@@ -1,5 +1,5 @@
 """The morphology library in the mobile flock: fixed-seed checks (20-seed statistics are
-``make morph-check``), and the springs of ``motion.closing_pull``."""
+``make morph-check``), the springs of ``motion.closing_pull``, and closing links under self-repair."""
 
 from pathlib import Path
 
@@ -40,3 +40,12 @@ def test_closing_pull_pairs():
     assert rows[:, :2].tolist() == [[0, 2], [2, 3], [0, 3]]  # not 1-2, not the free 4
     rows = closing_pull_pairs(edges, inside, in_state, out_state, genome, "partners")
     assert rows[:, :2].tolist() == [[0, 3]]
+
+
+def test_the_ring_stays_closed_with_repair_on():
+    # a closing link carries no gradient: with repair on it must still be heard (its
+    # recruiter's BEAT) and kept, or the finished ring opens again after the timeout
+    cfg = load_experiment(EXPERIMENTS / "morph_ring.toml", ["repair.timeout=3"])
+    m = run_trial(cfg, 0)
+    assert m["phenotype"] == "match" and m["completed"]
+    assert [ln["port"] for ln in m["links"]].count("C") == 1
