@@ -143,6 +143,8 @@ def mobile(seed: int = 0):
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
+        for spine in ax.spines.values():  # the arena's walls are the frame
+            spine.set_visible(False)
     fig.tight_layout()
     out = ROOT / "docs" / "images" / "morph_mobile.png"
     fig.savefig(out, dpi=80)

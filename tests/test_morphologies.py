@@ -1,5 +1,6 @@
 """The morphology library in the mobile flock: fixed-seed checks (20-seed statistics are
-``make morph-check``), the springs of ``motion.closing_pull``, and closing links under self-repair."""
+``make morph-check``), the springs of ``motion.closing_pull``, and closing links under
+self-repair."""
 
 from pathlib import Path
 

@@ -135,7 +135,7 @@ def grow(name, params, n, kind, seed, loss=0.0, duplicate=0.0, max_steps=4000):
     gr = Growth(g, n, Medium(rngs["medium"], loss=loss, duplicate=duplicate))
     for _ in range(max_steps):
         gr.step(graph)
-        assert gr.consistency_errors() == []
+        check_closing_invariants(gr)  # the protocol checks, at every step
         if classify(g, gr.links(), gr.grad, 0, target=target) == "match":
             return gr
     raise AssertionError(f"{name} did not match on {kind} seed {seed} loss {loss}")
