@@ -4,9 +4,9 @@ A closing link (:mod:`swarm_mj.growth.closing`) needs its two robots to be conne
 i.e. neighbours in the pruned Delaunay graph. Measured on the mobile ring and ladder
 (``docs/genome.md``, Morphologies): in every run that did not close, the two partners
 (a robot of the structure with an open closing output, one with an open closing input
-whose condition accepts it) were within ``D`` of each other (0.19-0.45 m) but not
-connected, because one to eight other robots stood between them -- structure robots the
-springs had folded or pressed into the gap.
+whose condition accepts it) were close (0.19-0.49 m, within ``D`` in most samples) but
+not connected, because one to eight other robots stood between them -- structure robots
+the springs had folded or pressed into the gap.
 
 ``motion.closing_make_way`` (m/s, 0 = off): every robot of the structure announces its
 open closing ports and its gradients to its connections (as it announces its call); a
