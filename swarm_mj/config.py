@@ -16,6 +16,8 @@ metres, times in seconds, angles in radians.
     [repair]      timeout
     [noise]       ir_sigma, ir_dropout, wheel_sigma, wheel_slip
     [tracking]    position_sigma, yaw_sigma, rate
+    [objects]     items (movable boxes and cylinders), goals (goal zones)
+    [locomotion]  goal, leader, start, speed, duration, travel, min_match, arrive_radius
     [stop]        max_time, speed_threshold, hold_time
 
 See ``docs/experiments.md`` for every key with its meaning and default.
@@ -171,6 +173,28 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "rate": Key("float", 0.0, low=0.0, high=1000.0,
                     doc="camera frame rate, Hz; poses held between frames (0 = every tick)"),
     },
+    "objects": {
+        "items": Key("items", (), doc="movable objects: list of {kind = box | cylinder, pos, "
+                     "size = [hx, hy, hz] | radius + height, mass, friction, yaw}"),
+        "goals": Key("goals", (), doc="goal zones: list of {pos = [x, y], radius}"),
+    },
+    "locomotion": {
+        "goal": Key("pair", (), low=-1e6,
+                    doc="the goal [x, y] the finished structure travels to, m; [] = off"),
+        "leader": Key("str", "head", doc="the role whose robots sense the goal's direction"),
+        "start": Key("str", "complete", choices=("complete", "always"),
+                     doc="when the goal is lit: complete = once the run is settled and "
+                         "still (the grown structure), always = from the start"),
+        "speed": Key("float", 0.05, low=0.0, high=1.0, doc="travel speed, m/s"),
+        "duration": Key("float", 120.0, low=0.0, doc="the travel lasts at most this long, s"),
+        "travel": Key("float", 0.0, low=0.0,
+                      doc="success: the centroid travels this far towards the goal, m "
+                          "(the run ends there; 0 = travel for the whole duration)"),
+        "min_match": Key("float", 0.9, low=0.0, high=1.0,
+                         doc="success: phenotype match for at least this share of the travel"),
+        "arrive_radius": Key("float", 0.0, low=0.0,
+                             doc="a leader closer than this to the goal senses no heading, m"),
+    },
     "stop": {
         "max_time": Key("float", 600.0, low=0.0, doc="time limit, simulated s"),
         "speed_threshold": Key("float", 0.005, low=0.0, doc="a robot slower than this is still"),
@@ -269,6 +293,13 @@ def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
                 raise UserError(source, f"{key}.{name}", _type_name(v), "an integer")
             out[name] = v
         return out
+    if kind in ("items", "goals"):
+        from swarm_mj.world.objects import check_goal, check_item  # no MuJoCo import
+
+        check = check_item if kind == "items" else check_goal
+        if not isinstance(value, (list, tuple)):
+            raise UserError(source, key, _type_name(value), "a list of tables")
+        return tuple(check(source, f"{key}[{i}]", o) for i, o in enumerate(value))
     if kind == "obstacles":
         return tuple(_check_obstacle(source, f"{key}[{i}]", o) for i, o in enumerate(value or ()))
     raise AssertionError(kind)

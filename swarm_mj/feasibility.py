@@ -58,3 +58,18 @@ def check_feasible(cfg) -> None:
     if size > cfg.world.n_robots:
         raise UserError(src, "world.n_robots", f"{cfg.world.n_robots} robots for a target "
                         f"structure of {size}", f"at least {size} robots")
+    check_locomotion(cfg, genome)
+    if cfg.objects.items:
+        from swarm_mj.world.objects import check_placement
+
+        check_placement(src, cfg.objects.items, cfg.world.arena_size, cfg.world.obstacles)
+
+
+def check_locomotion(cfg, genome) -> None:
+    """``[locomotion]`` on (a goal set): its leader must be a role of the genome
+    (``[[role]]``, :mod:`swarm_mj.growth.roles`), or no robot would ever sense the goal."""
+    lo = cfg.locomotion
+    if lo.goal and lo.leader not in genome.role_names:
+        roles = ", ".join(genome.role_names) or "none: the genome has no [[role]]"
+        raise UserError(cfg.source, "locomotion.leader", repr(lo.leader),
+                        f"a role of the genome {genome.name!r} ({roles})")

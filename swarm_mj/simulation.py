@@ -44,6 +44,8 @@ from swarm_mj.growth import (
     target_structure,
 )
 from swarm_mj.growth.neighbourhood import unique_pairs
+from swarm_mj.growth.roles import assign_roles
+from swarm_mj.locomotion_metrics import TravelTracker
 from swarm_mj.noise import SensorNoise, Tracker
 from swarm_mj.observe.base import Frame, Observer, SceneInfo
 from swarm_mj.seeding import trial_rngs
@@ -197,6 +199,9 @@ class Trial:
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
+        # roles and locomotion (controller/locomotion.py; off unless configured)
+        self.roles = np.zeros(self.n, dtype=np.int8)
+        self.loco = _make_locomotion(cfg, self.genome, self.n)
 
     def _load_genome(self):
         """The genome of the ``[genome]`` section; its errors name the experiment's keys."""
@@ -217,6 +222,7 @@ class Trial:
                 placement_size=tuple(w.placement_size) or None,
                 ir_range=w.ir_range,
                 control_period=w.control_period,
+                objects=tuple(self.cfg.objects.items),
             ),
             rng,
         )
@@ -234,7 +240,24 @@ class Trial:
             seed_robot=SEED_ROBOT, ir_angles=np.asarray(self.world.ir_angles),
             ir_range=self.world.ir_range, world=self.world,
             experiment=self.cfg.name, seed=int(self.seed), fidelity=str(w.fidelity),
+            role_names=tuple(self.genome.role_names), goals=self._goal_zones(),
+            objects=list(self.cfg.objects.items),
         )
+
+    def _goal_zones(self) -> list[dict]:
+        """The goal zones the pictures show: locomotion's goal (``[locomotion] goal``,
+        drawn with the arrive radius, at least a robot's radius)."""
+        lo = self.cfg.locomotion
+        zones = [dict(g) for g in self.cfg.objects.goals]
+        if lo.goal and not any(tuple(z["pos"]) == tuple(lo.goal) for z in zones):
+            zones.append({"pos": tuple(lo.goal),
+                          "radius": max(lo.arrive_radius, 2 * self.world.robot_radius)})
+        return zones
+
+    def object_poses(self) -> np.ndarray | None:
+        """(K, 3) poses of the movable objects, or None without objects."""
+        objs = self.world.objects
+        return None if objs is None else objs.poses(self.world.data)
 
     def settled(self) -> bool:
         """No new link can be made: no handshake is half made, and no port type has both an
@@ -267,6 +290,8 @@ class Trial:
         edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
         g.step(graph)
         links = g.links()
+        if self.genome.roles:
+            self.roles = assign_roles(self.genome, g.grad, g.in_state, g.out_state)
         live = g.live_links() if faults.enabled else links  # the phenotype of the living
         if len(live) != self._n_links or struck:
             self._n_links = len(live)
@@ -304,6 +329,8 @@ class Trial:
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
+            travel=None if self.loco is None else self.loco.step(
+                poses, self.roles, inside, edges[linked_edges(edges, links, self.n)]),
         )
         wheels, self.last_forces = self.controller.step(sensing)
         wheels = self.sensor_noise.wheels(wheels)
@@ -318,6 +345,16 @@ class Trial:
             links=len(links), structure_size=int(inside.sum()), phenotype=self._phenotype,
             settled=self.settled(), faults=len(struck),
         )
+
+    def travel_tracker(self) -> TravelTracker | None:
+        """A tracker of the travel to come (``[locomotion]`` on), else None."""
+        lo = self.cfg.locomotion
+        if self.loco is None:
+            return None
+        goals = self.cfg.objects.goals
+        zone = goals[0] if goals and self.cfg.objects.items else None
+        return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
+                             zone=zone)
 
     def _centre(self, poses: np.ndarray) -> np.ndarray:
         """(2,) the flock centre the camera reports: mean of the robots in the arena."""
@@ -353,6 +390,8 @@ class Trial:
                 "body_extension": (float("nan") if shape["body_extension"] is None
                                    else shape["body_extension"]),
             },
+            roles=self.roles.copy() if self.genome.roles else None,
+            objects=self.object_poses(),
         )
 
     def state_hash(self) -> str:
@@ -399,6 +438,11 @@ def run_trial(
     faulted = False
     t_local = None
     completed = False
+    travel = trial.travel_tracker()  # locomotion (docs/locomotion.md); None when off
+    if travel is not None and cfg.locomotion.start == "always":
+        trial.loco.active = True
+        travel.start(trial.sim_time, trial.world.poses, trial.growth.in_structure(),
+                     trial.growth.links())
     window = max(1, int(round(stop.hold_time / cfg.world.control_period)))
     history = np.empty((window + 1, trial.n, 2))  # ring buffer of positions
     history[0] = trial.world.poses[:, :2]
@@ -422,10 +466,19 @@ def run_trial(
             k = trial.step_index
             history[k % (window + 1)] = trial.world.poses[:, :2]
             done = False
-            if info.settled and k >= window:
+            if travel is not None and travel.started:
+                travel.record(t, trial.world.poses, trial.growth.links(), info.phenotype,
+                              trial.object_poses())
+                done = travel.reached() or travel.over(t)
+            elif info.settled and k >= window:
                 done = _still(history, k, window, stop.speed_threshold * hold)
                 if done:
                     t_equilibrium = t - hold
+                if done and travel is not None:  # settled and still: the goal is lit
+                    done = False
+                    trial.loco.active = True
+                    travel.start(t, trial.world.poses, trial.growth.in_structure(),
+                                 trial.growth.links())
             if per_tick or (done and at_end):
                 frame = trial.frame(info)
                 if done:
@@ -441,7 +494,7 @@ def run_trial(
                         f"{info.phenotype:8s} x{t / max(wall, 1e-9):6.1f} real time"
                     )
             if done:
-                completed = True
+                completed = True if travel is None else travel.success()
                 break
     except RunError as err:  # a physics blow-up: say so, keep what was made
         error = str(err)
@@ -474,6 +527,7 @@ def run_trial(
         "links": [{"parent": int(p), "child": int(c), "port": names[int(k)]}
                   for p, c, k in links],
         "shape": trial.shape(),
+        **({} if travel is None else travel.metrics()),
         "state_hash": trial.state_hash(),
         "versions": versions(),
     }
@@ -484,6 +538,20 @@ def run_trial(
     for ob in observers:
         ob.close(metrics)
     return metrics
+
+
+def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
+    """The :class:`~swarm_mj.controller.locomotion.Locomotion` of ``[locomotion]``, or None
+    when it is off (no goal)."""
+    lo = cfg.locomotion
+    if not lo.goal:
+        return None
+    from swarm_mj.controller.locomotion import Locomotion, LocomotionParams
+    from swarm_mj.growth.roles import role_code
+
+    return Locomotion(LocomotionParams(np.asarray(lo.goal, dtype=float),
+                                       role_code(genome, lo.leader), lo.speed,
+                                       lo.arrive_radius), n)
 
 
 def _still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:

@@ -71,7 +71,8 @@ CASES = [
     # ---- experiment files
     ("unknown-section", exp(extra="[wrold]\n"), RUN,
      E + "wrold: found an unknown section, expected one of experiment, genome, world, medium, "
-     "motion, faults, repair, noise, tracking, stop (did you mean 'world'?)", 2),
+     "motion, faults, repair, noise, tracking, objects, locomotion, stop "
+     "(did you mean 'world'?)", 2),
     ("misspelt-key", exp("n_robots = 20", "n_robot = 20"), RUN,
      E + "world.n_robot: found an unknown key, expected one of n_robots, fidelity, arena_size, "
      "walls, placement_size, obstacles, ir_range, control_period (did you mean 'n_robots'?)", 2),
@@ -124,7 +125,7 @@ CASES = [
      E + "stop: found 3 (int), expected a table", 2),
     ("unknown-preset", exp('preset = "creature"', 'preset = "snake"'), RUN,
      E + "genome.preset: found 'snake', expected a preset (binary_tree, chain, comb, creature, "
-     "footed_creature, ladder, ring, star) or a .toml path", 2),
+     "footed_creature, ladder, moving_creature, ring, star) or a .toml path", 2),
     ("unknown-param", exp("xN = 5, yN = 3", "xN = 5, zN = 3"), RUN,
      E + "genome.params.zN: found an unknown parameter of {root}/experiments/genomes/"
      "creature.toml, expected one of ['xN', 'yN']", 2),
@@ -149,7 +150,7 @@ CASES = [
      "expected valid TOML", 2),
     ("genome-no-table", gen("[genome]", "[genom]"), RUN,
      G + "genom: found an unknown key, expected one of ['genome', 'initial', 'parameters', "
-     "'rule'] (did you mean 'genome'?)", 2),
+     "'role', 'rule'] (did you mean 'genome'?)", 2),
     ("genome-empty-ports", gen('ports = ["X"]', "ports = []"), RUN,
      G + 'genome.ports: found [] (list), expected a non-empty list like ["X", "Y"]', 2),
     ("genome-bad-condition", gen('when = "x_g >= 0"', 'when = "x_g >=> 0"'), RUN,

@@ -121,6 +121,8 @@ class RobotView:
         bend: (b, 3, 2) for each chain triple it belongs to, the positions of the triple's
             parent, middle and child relative to it, m (:mod:`swarm_mj.controller.bending`).
         bend_weight: (b,) its share of each triple's term (1 = middle, -1/2 = an end).
+        travel: (2,) its travel velocity, robot frame, m/s (``controller.locomotion``),
+            or None.
     """
 
     rel: np.ndarray
@@ -135,6 +137,7 @@ class RobotView:
     nbr_call: np.ndarray | None = None
     bend: np.ndarray | None = None
     bend_weight: np.ndarray | None = None
+    travel: np.ndarray | None = None
 
 
 @dataclass
@@ -153,6 +156,8 @@ class Sensing:
         calls: (N,) int, call hop counts (module docs); None = no call drift.
         bend: (B, 3) int rows (robot, parent, child) of chain triples
             (:func:`swarm_mj.controller.bending.chain_triples`); None = no bending.
+        travel: (N, 2) travel velocities, arena frame, m/s, added to the spring velocity
+            of spring-driven robots (:mod:`swarm_mj.controller.locomotion`); None = none.
     """
 
     poses: np.ndarray
@@ -165,6 +170,7 @@ class Sensing:
     centre: np.ndarray
     calls: np.ndarray | None = None
     bend: np.ndarray | None = None
+    travel: np.ndarray | None = None
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -352,6 +358,8 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
         nbr_call=None if s.calls is None else s.calls[nbrs].copy(),
         bend=None if s.bend is None else _bend_view(s, i)[0],
         bend_weight=None if s.bend is None else _bend_view(s, i)[1],
+        travel=None if s.travel is None else to_robot_frame(s.travel[i:i + 1],
+                                                            s.poses[i, 2:3])[0],
     )
 
 
@@ -394,6 +402,8 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
         if lowest is not None and driven[0]:
             j = lowest
             drift = drift_towards(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
+    if view.travel is not None:  # locomotion: travel velocity on top of the springs
+        drift = (np.zeros((1, 2)) if drift is None else drift) + view.travel[None]
     guide = view.centre[None]
     if p.call_guidance and lowest is not None:
         guide = view.rel[lowest:lowest + 1]
@@ -454,6 +464,9 @@ class FlockController:
             if p.call_guidance:
                 guide = centre_dir.copy()
                 guide[who] = rel[rows]
+        if s.travel is not None:  # locomotion: travel velocity on top of the springs
+            travel = to_robot_frame(s.travel, yaw)
+            drift = travel if drift is None else drift + travel
         wheels, self.mode, self.timer, self.patience = behaviour(
             force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
             self.patience, guide)

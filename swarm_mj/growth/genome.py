@@ -43,12 +43,13 @@ from swarm_mj.growth.ports import (
     gradient_name,
     port_names,
 )
+from swarm_mj.growth.roles import RoleRule, parse_roles
 
 #: Where the preset genomes live (``experiments/genomes/NAME.toml``).
 PRESET_DIR = Path(__file__).resolve().parents[2] / "experiments" / "genomes"
 _PORT_RE = re.compile(r"^[A-Za-z][A-Za-z0-9]*$")
 _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_TOP_KEYS = {"genome", "parameters", "initial", "rule"}
+_TOP_KEYS = {"genome", "parameters", "initial", "rule", "role"}
 _GENOME_KEYS = {"name", "ports", "capacity", "description", "closing"}
 _RULE_KEYS = {"when", "do", "note"}
 
@@ -87,6 +88,8 @@ class Genome:
         rules: the clauses, in file order.
         closing: port index -> acceptance condition, for the closing port types
             (``swarm_mj.growth.closing``); empty for a genome that grows trees.
+        roles, role_names: the ``[[role]]`` rules and their distinct names
+            (``swarm_mj.growth.roles``); empty for a genome without roles.
     """
 
     name: str
@@ -99,6 +102,8 @@ class Genome:
     other_init: AgentInit
     rules: tuple[Rule, ...] = field(default_factory=tuple)
     closing: dict[int, Node] = field(default_factory=dict)
+    roles: tuple[RoleRule, ...] = field(default_factory=tuple)  # growth/roles.py
+    role_names: tuple[str, ...] = field(default_factory=tuple)
 
     @property
     def n_ports(self) -> int:
@@ -378,9 +383,11 @@ def compile_genome(data: Mapping, src: str, overrides: Mapping[str, object] | No
         if "note" in rd and not isinstance(rd["note"], str):
             raise UserError(src, f"{where}.note", _fmt(rd["note"]), "a string")
         rules.append(Rule(cond, tuple(actions), when, where))
+    roles, role_names = parse_roles(data.get("role"), types, src)
     return Genome(name=name, source=src, port_names=ports, params=params,
                   capacity_in=tuple(cap_in), capacity_out=tuple(cap_out),
-                  seed_init=seed, other_init=other, rules=tuple(rules), closing=closing)
+                  seed_init=seed, other_init=other, rules=tuple(rules), closing=closing,
+                  roles=roles, role_names=role_names)
 
 
 def _initial(tab: object, defaults: dict, ports: tuple[str, ...], src: str, where: str

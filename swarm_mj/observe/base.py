@@ -48,6 +48,11 @@ class SceneInfo:
         experiment: the experiment's name ("" when unknown), for titles.
         seed: the trial seed, or None.
         fidelity: the robot model ("planar", "wheeled"; "" when unknown).
+        role_names: the genome's roles; ``Frame.roles`` code k + 1 is ``role_names[k]``.
+        goals: goal zones ``{"pos": (x, y), "radius": r}``, m (locomotion's goal, the
+            objects' goal zones; :mod:`swarm_mj.observe.move_layer`).
+        objects: movable objects ``{"kind": "box"|"cylinder", "size": ...}`` (box size =
+            half extents (hx, hy, hz); cylinder size = (radius, half height)), m.
     """
 
     n_robots: int
@@ -63,6 +68,9 @@ class SceneInfo:
     experiment: str = ""
     seed: int | None = None
     fidelity: str = ""
+    role_names: tuple[str, ...] = ()
+    goals: list[dict] = field(default_factory=list)
+    objects: list[dict] = field(default_factory=list)
 
     @property
     def title(self) -> str:
@@ -94,6 +102,8 @@ class Frame:
         events: list of human-readable event lines of this tick (link made, port opened...).
         metrics: scalar time series: ``links``, ``structure_size``, ``kinetic_energy``,
             ``messages_sent``, ``messages_dropped`` (cumulative counts).
+        roles: (N,) int8 role codes (0 = none; ``SceneInfo.role_names``), or None.
+        objects: (K, 3) x, y (m), yaw (rad) of the movable objects, or None.
     """
 
     step: int
@@ -108,6 +118,8 @@ class Frame:
     ir: np.ndarray
     events: list[str]
     metrics: dict[str, float]
+    roles: np.ndarray | None = None
+    objects: np.ndarray | None = None
 
 
 class Observer(Protocol):

@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from swarm_mj.observe import colors
+from swarm_mj.observe import colors, move_layer
 from swarm_mj.observe import framing as framing_mod
 from swarm_mj.observe.base import Frame, SceneInfo
 from swarm_mj.observe.framing import FRAMINGS
@@ -264,6 +264,7 @@ class TopDownCanvas:
         self._follower = framing_mod.ViewFollower() if follow else None
         self._arena_box = framing_mod.arena_box(scene.arena_size, scene.robot_radius, margin)
         self.entries: list[LegendEntry] = legend_entries(scene.port_names, draw_connections)
+        self.entries += move_layer.role_entries(scene.role_names)
         self._layout()
         self.box = framing_mod.fit_aspect(self._arena_box, self.map_w / self.map_h)
         self._set_view(self.box)
@@ -391,6 +392,7 @@ class TopDownCanvas:
         if self.draw_connections and len(frame.connections):
             e = np.asarray(frame.connections, dtype=np.int64).reshape(-1, 2)
             draw_segments(img, centers[e[:, 0]], centers[e[:, 1]], thin, colors.CONNECTION_RGB)
+        move_layer.draw_top_down(self, img, frame, "under")  # goal zones, objects
         if self.robot_px >= 2.5:
             draw_discs(img, centers, r, colors.OUTLINE_RGB)
             draw_discs(img, centers, r - 1.0, colors.state_rgb(frame.robot_state))
@@ -406,6 +408,7 @@ class TopDownCanvas:
             rgb = colors.PORT_RGB[links[:, 2] % len(colors.PORT_RGB)]
             width = max(2.0, 0.45 * r)
             draw_segments(img, centers[links[:, 0]], centers[links[:, 1]], width, rgb)
+        move_layer.draw_top_down(self, img, frame, "over")  # role marks
         return img
 
     def _draw_scale_bar(self, img: np.ndarray) -> None:
@@ -437,7 +440,7 @@ class TopDownCanvas:
         sw = self._swatch_w()
         for e, (x, baseline) in places["legend"] if ov.legend else []:
             cy = baseline - 0.35 * self.font.size_px
-            if e.kind == "state":
+            if e.kind in ("state", "role"):
                 c = np.array([[x + sw / 2.0, cy]])
                 rad = 0.45 * self.font.size_px
                 draw_discs(img, c, rad, colors.OUTLINE_RGB)
@@ -482,7 +485,9 @@ class TopDownCanvas:
             places["clock"] = (pad, y - 0.25 * f.size_px)
             y += pad
             groups = [("robots", [e for e in self.entries if e.kind == "state"]),
-                      ("links", [e for e in self.entries if e.kind != "state"])]
+                      ("links", [e for e in self.entries if e.kind in ("link", "connection")]),
+                      ("roles", [e for e in self.entries if e.kind == "role"])]
+            groups = [g for g in groups if g[1]]
             for heading, entries in groups:
                 y += f.line_height
                 places["headings"].append((heading, (pad, y - 0.25 * f.size_px)))

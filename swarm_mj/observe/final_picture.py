@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swarm_mj.observe import colors
+from swarm_mj.observe import colors, move_layer
 from swarm_mj.observe import framing as framing_mod
 from swarm_mj.observe.base import Frame, SceneInfo
 from swarm_mj.observe.draw2d import FULL_OVERLAY, MIN_OVERLAY_PX, Overlay, even_size
@@ -142,6 +142,7 @@ def _draw_map(ax, scene: SceneInfo, frame: Frame | None, box, map_w_px: float) -
     ax.add_patch(Rectangle((-aw / 2, -ah / 2), aw, ah, fill=False, lw=1.5,
                            edgecolor=_rgb(colors.WALL_RGB)))
     if frame is None or len(frame.poses) == 0:
+        move_layer.draw_matplotlib(ax, scene, None)
         return
     poses = np.asarray(frame.poses, dtype=np.float64).reshape(-1, 3)
     xy = poses[:, :2]
@@ -166,6 +167,7 @@ def _draw_map(ax, scene: SceneInfo, frame: Frame | None, box, map_w_px: float) -
             np.stack([xy[links[:, 0]], xy[links[:, 1]]], axis=1), colors=rgb,
             linewidths=max(1.5, 0.45 * r * pt_per_m), capstyle="round", zorder=4,
         ))
+    move_layer.draw_matplotlib(ax, scene, frame)  # goal zones, objects, role marks
 
 
 def _scale_bar(ax, box, fig) -> None:
@@ -187,12 +189,13 @@ def _draw_panel(panel, scene: SceneInfo, frame: Frame | None, overlay: Overlay,
     panel.set_axis_off()
     panel.set_xlim(0, 1)
     panel.set_ylim(0, 1)
-    entries = legend_entries(scene.port_names)
+    entries = legend_entries(scene.port_names) + move_layer.role_entries(scene.role_names)
     handles = []
     for e in entries:
         c = _rgb(e.rgb)
-        if e.kind == "state":
-            handles.append(Line2D([], [], ls="none", marker="o", markersize=11,
+        if e.kind in ("state", "role"):
+            handles.append(Line2D([], [], ls="none", marker="o",
+                                  markersize=11 if e.kind == "state" else 6,
                                   markerfacecolor=c, markeredgecolor=_rgb(colors.OUTLINE_RGB),
                                   label=e.label))
         else:

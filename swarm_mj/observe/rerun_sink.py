@@ -48,7 +48,7 @@ import numpy as np
 import pyarrow as pa
 
 from swarm_mj.errors import RunError
-from swarm_mj.observe import colors
+from swarm_mj.observe import colors, move_layer
 from swarm_mj.observe.base import BUSY, CLOSED, OPEN, STATE_NAMES, Frame, SceneInfo
 
 MODES = ("save", "spawn", "serve")
@@ -297,6 +297,7 @@ class RerunObserver:
             "seed_robot": scene.seed_robot,
         }
         rec.log("scene", rr.TextDocument(json.dumps(info, indent=2)), static=True)
+        move_layer.log_rerun(rr, rec, scene, None, static=True)  # goal zones
 
     # ----------------------------------------------------------------- record
     def record(self, frame: Frame) -> None:
@@ -325,6 +326,8 @@ class RerunObserver:
             )
         else:
             rec.log("world/robots", rr.Points2D(xy, radii=r, class_ids=state))
+        if frame.roles is not None or frame.objects is not None:
+            move_layer.log_rerun(rr, rec, self.scene, frame, static=False)  # roles, objects
         direction = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], axis=1)
         heading = np.stack([xy + r * direction, xy + 1.5 * r * direction], axis=1)
         rec.log(

@@ -58,6 +58,8 @@ class WorldConfig:
         timestep: physics timestep, s; None = 0.01 (planar) or 0.004 (wheeled).
         control_period: seconds advanced by one ``World.step``; a multiple of the timestep.
         ir_mode: ``"fast"`` (culled analytic ray cast) or ``"mujoco"`` (the rangefinders).
+        objects: movable objects, the validated ``[objects] items`` tables
+            (:mod:`swarm_mj.world.objects`); () = none.
     """
 
     n_robots: int = 20
@@ -70,6 +72,7 @@ class WorldConfig:
     timestep: float | None = None
     control_period: float = 0.1
     ir_mode: str = "fast"
+    objects: tuple = ()
 
     def __post_init__(self):
         n = self.n_robots

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 
 from swarm_mj.errors import RunError
-from swarm_mj.world import raycast, robot
+from swarm_mj.world import objects, raycast, robot
 from swarm_mj.world.arena import build_spec, place_robots
 from swarm_mj.world.config import WorldConfig
 
@@ -38,8 +38,9 @@ class World:
         self.n = cfg.n_robots
         self.ir_range = float(cfg.ir_range)
         self.ir_angles = robot.IR_ANGLES.copy()
-        self.initial_poses = place_robots(cfg, rng)
+        self.initial_poses = place_robots(objects.placement_config(cfg), rng)
         self._spec = build_spec(cfg, self.initial_poses)
+        self.objects = objects.ObjectSet.build(self._spec, cfg)  # None without objects
         # Compiling runs mj_forward once; its rangefinders (every ray against every geom,
         # O(N^2)) would be half the compile time at N = 3000 and are never read.
         flags = self._spec.option.disableflags
@@ -50,6 +51,8 @@ class World:
             self._spec.option.disableflags = flags
         self.data = mujoco.MjData(self.model)
         m = self.model
+        if self.objects is not None:
+            self.objects.bind(m)
         n = self.n
 
         def ids(kind, fmt):
@@ -211,8 +214,11 @@ class World:
         mat = d.site_xmat[self._site]
         dirs = np.stack([mat[..., 2], mat[..., 5]], axis=-1)
         centres = d.geom_xpos[self._shell][:, :2]
-        return raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
-                            self._rects, self._circles, reach=self.robot_radius + 1e-3)
+        r = raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
+                         self._rects, self._circles, reach=self.robot_radius + 1e-3)
+        if self.objects is not None:  # movable objects (world/objects.py)
+            r = self.objects.see(d, org, dirs, r, self.ir_range)
+        return r
 
     def ir_ranges_mujoco(self) -> np.ndarray:
         """MuJoCo's rangefinders, evaluated now (negative = nothing seen -> ir_range)."""

@@ -1,0 +1,132 @@
+"""Locomotion: a finished structure travels towards a goal as one creature.
+
+The choice made here (``docs/locomotion.md``): the robots whose role is the *leader* role
+(``[locomotion] leader``, e.g. ``head``) sense the goal's direction once the goal is lit
+(like the camera that gives the flock centre's direction); the **heading is passed along
+the links like a gradient**: every tick a robot of the structure that is not a leader takes
+the heading of the linked connection with the lowest hop count last tick (ties: the lowest
+robot index), one hop more. Headings are angles in the arena frame (the tracking system
+gives each robot its own yaw, as ARDebug did). A robot that holds a heading adds the
+travel velocity ``speed * (cos h, sin h)`` to its spring velocity (``controller.flock``):
+the whole structure translates while the springs keep its shape; a robot whose heading
+is lost (its links cut) stops travelling and is pulled by its springs only.
+
+Two paths compute the same thing, as everywhere in the controllers:
+
+- :func:`relay_agent`, the reference: one robot from its own view (is it a leader, its
+  bearing to the goal, its linked connections' last hop counts and headings);
+- :meth:`HeadingRelay.step`, all robots at once from the bulk arrays; a test checks both.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Hop count of a robot that holds no heading.
+NO_HEADING = 1 << 20
+
+
+@dataclass(frozen=True)
+class LocomotionParams:
+    """``goal`` (2,) m, arena frame; ``leader`` role code (growth/roles.py); ``speed`` m/s;
+    ``arrive_radius`` m: a leader closer than this to the goal senses no heading."""
+
+    goal: np.ndarray
+    leader: int
+    speed: float
+    arrive_radius: float = 0.0
+
+
+def relay_agent(is_leader: bool, bearing: float, nbr_hop: np.ndarray,
+                nbr_heading: np.ndarray) -> tuple[int, float]:
+    """One robot's ``(hop, heading)`` this tick (the reference).
+
+    Args:
+        is_leader: it has the leader role, is in the structure and senses the goal.
+        bearing: its bearing to the goal, rad, arena frame (used by a leader only).
+        nbr_hop: (k,) last tick's hop counts of its linked connections, in neighbour
+            (robot index) order.
+        nbr_heading: (k,) their last headings, rad.
+    """
+    if is_leader:
+        return 0, float(bearing)
+    best, heading = NO_HEADING, float("nan")
+    for hop, h in zip(nbr_hop, nbr_heading, strict=True):
+        if hop + 1 < best and hop < NO_HEADING:
+            best, heading = int(hop) + 1, float(h)
+    return best, heading
+
+
+@dataclass
+class HeadingRelay:
+    """The heading relay of all N robots (the fast path).
+
+    ``hop`` (N,) int64 and ``heading`` (N,) rad: each robot's state after the last tick.
+    """
+
+    n: int
+    hop: np.ndarray = field(init=False)
+    heading: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        self.hop = np.full(self.n, NO_HEADING, dtype=np.int64)
+        self.heading = np.full(self.n, np.nan)
+
+    def step(self, leaders: np.ndarray, bearing: np.ndarray, linked: np.ndarray) -> None:
+        """One hop. ``leaders`` (N,) bool (leaders that sense the goal), ``bearing`` (N,)
+        rad, ``linked`` (K, 2) int: connections i < j whose two ends are linked."""
+        hop, heading = self.hop, self.heading
+        new_hop = np.full(self.n, NO_HEADING, dtype=np.int64)
+        new_heading = np.full(self.n, np.nan)
+        e = np.asarray(linked, dtype=np.int64).reshape(-1, 2)
+        if len(e):
+            owner = np.concatenate([e[:, 0], e[:, 1]])
+            other = np.concatenate([e[:, 1], e[:, 0]])
+            cand = hop[other] + 1
+            ok = hop[other] < NO_HEADING
+            owner, other, cand = owner[ok], other[ok], cand[ok]
+            if len(owner):
+                # the lowest hop, then the lowest neighbour index, per owner
+                order = np.lexsort((other, cand, owner))
+                owner, other, cand = owner[order], other[order], cand[order]
+                first = np.r_[True, owner[1:] != owner[:-1]]
+                new_hop[owner[first]] = cand[first]
+                new_heading[owner[first]] = heading[other[first]]
+        new_hop[leaders] = 0
+        new_heading[leaders] = bearing[leaders]
+        self.hop, self.heading = new_hop, new_heading
+
+    def velocities(self, speed: float) -> np.ndarray:
+        """(N, 2) travel velocities, arena frame, m/s (zero where no heading is held)."""
+        held = self.hop < NO_HEADING
+        h = np.where(held, self.heading, 0.0)
+        return np.where(held[:, None], speed * np.stack([np.cos(h), np.sin(h)], axis=-1), 0.0)
+
+
+class Locomotion:
+    """What the simulator keeps for locomotion: the goal, the relay, and whether the goal
+    is lit (travel on). ``roles`` (N,) int8 come from :func:`swarm_mj.growth.roles.assign_roles`.
+    """
+
+    def __init__(self, params: LocomotionParams, n: int):
+        self.params = params
+        self.relay = HeadingRelay(n)
+        self.active = False
+
+    def step(self, poses: np.ndarray, roles: np.ndarray, inside: np.ndarray,
+             linked: np.ndarray) -> np.ndarray | None:
+        """Relay one hop and return the (N, 2) travel velocities (arena frame, m/s), or
+        None while the goal is not lit. ``poses`` (N, 3), ``inside`` (N,) bool."""
+        if not self.active:
+            return None
+        p = self.params
+        to_goal = p.goal[None, :] - poses[:, :2]
+        bearing = np.arctan2(to_goal[:, 1], to_goal[:, 0])
+        far = np.hypot(to_goal[:, 0], to_goal[:, 1]) > p.arrive_radius
+        leaders = (roles == p.leader) & inside & far
+        self.relay.step(leaders, bearing, linked)
+        vel = self.relay.velocities(p.speed)
+        vel[~inside] = 0.0
+        return vel

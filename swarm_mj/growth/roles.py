@@ -1,0 +1,133 @@
+"""Roles: a name each agent takes from its own state, so that one genome differentiates
+the agents along the structure (a head, pushers, ...). No MuJoCo here.
+
+A genome lists roles as ``[[role]]`` tables (format in ``docs/genome.md``)::
+
+    [[role]]
+    name = "head"
+    when = "x_g == 0"
+
+    [[role]]
+    name = "pusher"
+    when = "y_g == yN - 1"
+
+Every step, after the rules, each agent takes the role of the first ``[[role]]`` whose
+condition holds on its own state (gradients, ports, parameters -- the names of a rule's
+``when``); an agent that meets none has no role. Roles never change ports or gradients:
+they are read by the motion controller (``swarm_mj.controller.locomotion``) and shown in
+the outputs. Role codes: 0 = no role, k + 1 = ``role_names[k]``.
+
+Two equivalent evaluators: :func:`role_of_agent` (one agent, its own state only: the
+reference) and :func:`assign_roles` (numpy, all agents at once); a test checks they agree.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from swarm_mj.errors import UserError
+from swarm_mj.growth.expr import BOOL, ExprError, Node, parse_expression
+from swarm_mj.growth.ports import gradient_name, port_names
+
+#: Role code of an agent that meets no role's condition.
+NO_ROLE = 0
+_ROLE_KEYS = {"name", "when", "note"}
+_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class RoleRule:
+    """``name`` is taken by an agent on which ``when`` holds (first match wins)."""
+
+    name: str
+    when: Node
+    when_text: str
+    code: int  # 1 + index of name in the genome's role_names
+
+
+def parse_roles(data: object, types: Mapping[str, str], src: str
+                ) -> tuple[tuple[RoleRule, ...], tuple[str, ...]]:
+    """The ``[[role]]`` array of a genome file -> (rules in file order, distinct names in
+    order of first appearance). ``types`` are the genome's names (gradients, ports,
+    parameters) and their expression types."""
+    if data is None:
+        return (), ()
+    if not isinstance(data, list):
+        raise UserError(src, "role", f"{data!r} ({type(data).__name__})",
+                        "an array of tables [[role]] with name and when")
+    names: list[str] = []
+    rules = []
+    for r, tab in enumerate(data):
+        where = f"role[{r}]"
+        if not isinstance(tab, dict):
+            raise UserError(src, where, f"{tab!r} ({type(tab).__name__})",
+                            "a table with name and when")
+        for key in tab:
+            if key not in _ROLE_KEYS:
+                raise UserError(src, f"{where}.{key}", "an unknown key",
+                                f"one of {sorted(_ROLE_KEYS)}")
+        name = tab.get("name")
+        if not isinstance(name, str) or not _NAME_RE.match(name) or name == "none":
+            raise UserError(src, f"{where}.name", repr(name),
+                            'a role name made of letters, digits and _, e.g. "head" '
+                            '(not "none")')
+        when = tab.get("when", "true")
+        if not isinstance(when, str):
+            raise UserError(src, f"{where}.when", repr(when), "a condition string")
+        try:
+            cond = parse_expression(when, types, BOOL)
+        except ExprError as err:
+            raise UserError(src, f"{where}.when", f"{err.found} in {when!r}",
+                            err.expected) from None
+        if "note" in tab and not isinstance(tab["note"], str):
+            raise UserError(src, f"{where}.note", repr(tab["note"]), "a string")
+        if name not in names:
+            names.append(name)
+        rules.append(RoleRule(name, cond, when, names.index(name) + 1))
+    return tuple(rules), tuple(names)
+
+
+def role_of_agent(genome, grad: np.ndarray, in_state: np.ndarray,
+                  out_state: np.ndarray) -> int:
+    """The role code of ONE agent from its own rows ``(P,)`` (the reference)."""
+    env: dict[str, int] = dict(genome.params)
+    for k, t in enumerate(genome.port_names):
+        env[gradient_name(t)] = int(grad[k])
+        pin, pout = port_names(t)
+        env[pin] = int(in_state[k])
+        env[pout] = int(out_state[k])
+    for rule in genome.roles:
+        if rule.when.scalar(env):
+            return rule.code
+    return NO_ROLE
+
+
+def assign_roles(genome, grad: np.ndarray, in_state: np.ndarray,
+                 out_state: np.ndarray) -> np.ndarray:
+    """(N,) int8 role codes of all agents from their ``(N, P)`` state arrays."""
+    n = grad.shape[0]
+    out = np.zeros(n, dtype=np.int8)
+    if not genome.roles:
+        return out
+    env: dict[str, object] = dict(genome.params)
+    for k, t in enumerate(genome.port_names):
+        env[gradient_name(t)] = grad[:, k].astype(np.int64)
+        pin, pout = port_names(t)
+        env[pin] = in_state[:, k].astype(np.int64)
+        env[pout] = out_state[:, k].astype(np.int64)
+    free = np.ones(n, dtype=bool)
+    for rule in genome.roles:
+        hit = np.broadcast_to(np.asarray(rule.when.vector(env), dtype=bool), (n,)) & free
+        out[hit] = rule.code
+        free &= ~hit
+    return out
+
+
+def role_code(genome, name: str) -> int:
+    """The code of role ``name`` of ``genome`` (0 if the genome has no such role)."""
+    names = tuple(genome.role_names)
+    return names.index(name) + 1 if name in names else NO_ROLE

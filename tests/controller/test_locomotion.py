@@ -1,0 +1,123 @@
+"""Locomotion: the heading relay (fast path = per-robot reference, one hop per tick, over
+linked connections only), travel velocities in the motion controller, and locality."""
+
+import numpy as np
+
+from swarm_mj.controller import FlockController, robot_step, robot_view
+from swarm_mj.controller.flock import directed_edges
+from swarm_mj.controller.locomotion import (
+    NO_HEADING,
+    HeadingRelay,
+    Locomotion,
+    LocomotionParams,
+    relay_agent,
+)
+from tests.controller.test_flock import params, sensing
+
+
+def reference_step(hop, heading, leaders, bearing, linked, n):
+    """Every robot from its own view: its linked connections' last hop and heading."""
+    new_hop, new_heading = np.full(n, NO_HEADING), np.full(n, np.nan)
+    for i in range(n):
+        nbrs = sorted({int(b) for a, b in linked if a == i} | {int(a) for a, b in linked
+                                                             if b == i})
+        new_hop[i], new_heading[i] = relay_agent(bool(leaders[i]), float(bearing[i]),
+                                                 hop[nbrs], heading[nbrs])
+    return new_hop, new_heading
+
+
+def test_fast_relay_equals_per_robot_reference_on_random_graphs():
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        n = int(rng.integers(1, 25))
+        relay = HeadingRelay(n)
+        for _tick in range(6):
+            pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
+                              if rng.random() < 0.25], dtype=np.int64).reshape(-1, 2)
+            leaders = rng.random(n) < 0.1
+            bearing = rng.uniform(-np.pi, np.pi, n)
+            want = reference_step(relay.hop, relay.heading, leaders, bearing, pairs, n)
+            relay.step(leaders, bearing, pairs)
+            assert relay.hop.tolist() == want[0].tolist()
+            np.testing.assert_array_equal(relay.heading, want[1])
+
+
+def test_heading_travels_one_hop_per_tick_along_the_links_and_not_beyond_a_cut():
+    relay = HeadingRelay(5)
+    chain = np.array([[0, 1], [1, 2], [2, 3]])  # robot 4 is not linked to anyone
+    leaders = np.array([True, False, False, False, False])
+    bearing = np.full(5, 0.7)
+    for tick in range(1, 5):
+        relay.step(leaders, bearing, chain)
+        held = relay.hop < NO_HEADING
+        assert held.tolist() == [k <= tick - 1 for k in range(4)] + [False]
+    assert relay.hop.tolist()[:4] == [0, 1, 2, 3]
+    assert np.allclose(relay.heading[:4], 0.7)
+    vel = relay.velocities(0.05)
+    assert np.allclose(vel[:4], 0.05 * np.array([np.cos(0.7), np.sin(0.7)]))
+    assert np.all(vel[4] == 0.0)
+    relay.step(leaders, bearing, chain[:1])  # links 1-2 and 2-3 lose their connection
+    assert relay.hop.tolist()[:4] == [0, 1, NO_HEADING, NO_HEADING]
+    assert np.all(relay.velocities(0.05)[2:] == 0.0)  # cut off: no travel, springs only
+
+
+def test_leaders_head_for_the_goal_only_once_it_is_lit_and_free_robots_never_travel():
+    poses = np.array([[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [1.0, 1.0, 0.0]])
+    loco = Locomotion(LocomotionParams(np.array([3.0, 4.0]), leader=1, speed=0.1), 3)
+    roles, inside = np.array([1, 0, 1]), np.array([True, True, False])
+    linked = np.array([[0, 1]])
+    assert loco.step(poses, roles, inside, linked) is None
+    loco.active = True
+    v1 = loco.step(poses, roles, inside, linked)
+    v2 = loco.step(poses, roles, inside, linked)
+    assert np.allclose(v1[0], [0.06, 0.08]) and np.all(v1[1] == 0)  # robot 1: a hop later
+    assert np.allclose(v2[1], [0.06, 0.08]) and np.all(v2[2] == 0)  # free leader: never
+
+
+def test_travel_adds_to_the_springs_identically_in_fast_path_and_reference():
+    rng = np.random.default_rng(7)
+    p = params(springs="delta", search="beta")
+    for _ in range(10):
+        n = int(rng.integers(2, 20))
+        poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+        pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
+                          if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
+        s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.6,
+                    flags=rng.random(n) < 0.5)
+        s.travel = np.where(s.in_structure[:, None], rng.uniform(-0.05, 0.05, (n, 2)), 0.0)
+        fc = FlockController(p, n)
+        wheels, _ = fc.step(s)
+        owner, other, eidx = directed_edges(s.edges, n)
+        for i in range(n):
+            w = robot_step(robot_view(s, i, owner, other, eidx), 0, 0.0, p)[0]
+            np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
+        s.travel = None
+        still, _ = FlockController(p, n).step(s)
+        moving = s.in_structure & np.any(np.abs(wheels - still) > 0, axis=1)
+        assert moving.any()
+
+
+def test_travel_decisions_ignore_robots_outside_the_linked_connections():
+    """Locality: moving robots that are not linked-connected to a group changes neither the
+    group's heading nor its wheels (the goal bearing of a leader is its own sensing)."""
+    p = params(springs="delta", search="beta")
+    rng = np.random.default_rng(2)
+    n = 10
+    poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    edges = np.array([[0, 1], [1, 2], [3, 4], [5, 6]])
+    linked = np.array([True, True, True, False])
+    inside = np.array([True, True, True, True, True] + [False] * 5)
+    roles = np.array([1, 0, 0, 1, 0, 0, 0, 0, 0, 0])
+    out = []
+    for moved in (False, True):
+        q = poses.copy()
+        if moved:
+            q[3:, :2] += rng.uniform(-3, 3, (n - 3, 2))
+        loco = Locomotion(LocomotionParams(np.array([2.0, 0.0]), leader=1, speed=0.05), n)
+        loco.active = True
+        for _ in range(3):
+            travel = loco.step(q, roles, inside, edges[linked])
+        s = sensing(q, edges, linked, inside)
+        s.centre, s.travel = np.array([0.5, 0.5]), travel
+        out.append((travel[:3].copy(), FlockController(p, n).step(s)[0][:3]))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
