@@ -7,7 +7,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 EXPERIMENT ?= experiments/fig4_creature.toml
 
-.PHONY: run test lint bench paper-check campaigns resilience-check screenshots morph-check scaling-check clean-venv
+.PHONY: run test lint bench paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
 
 $(STAMP): pyproject.toml scripts/install-render-deps.sh
 	bash scripts/install-render-deps.sh
@@ -54,6 +54,16 @@ morph-check: $(STAMP)
 	  $(VENV)/bin/swarm-mj sweep experiments/morph_$$m.toml --seeds 0-19 --workers 2 \
 	    --require 18 --out runs/morph/$$m || exit 1; \
 	done
+
+# Locomotion (docs/locomotion.md): the creature travels 3 m (>= 18/20 planar); a box is
+# pushed into its goal zone (>= 16/20 planar, >= 14/20 wheeled)
+move-check: $(STAMP)
+	$(VENV)/bin/swarm-mj sweep experiments/move_creature.toml --seeds 0-19 --workers 2 \
+	  --require 18 --out runs/move/move_creature || exit 1
+	$(VENV)/bin/swarm-mj sweep experiments/push_box.toml --seeds 0-19 --workers 2 \
+	  --require 16 --out runs/move/push_box_planar || exit 1
+	$(VENV)/bin/swarm-mj sweep experiments/push_box.toml --fidelity wheeled --seeds 0-19 \
+	  --workers 2 --require 14 --out runs/move/push_box_wheeled || exit 1
 
 # The shipped campaigns (experiments/sweeps/), each into runs/campaigns/<name>/ with its report
 CAMPAIGNS ?= ablation flock_size springs loss_latency

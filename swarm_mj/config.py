@@ -192,6 +192,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
                           "(the run ends there; 0 = travel for the whole duration)"),
         "min_match": Key("float", 0.9, low=0.0, high=1.0,
                          doc="success: phenotype match for at least this share of the travel"),
+        "steer": Key("str", "goal", choices=("goal", "object"),
+                     doc="leaders head for the goal, or push the first object into it "
+                         "(they sense its position as they sense the goal)"),
         "arrive_radius": Key("float", 0.0, low=0.0,
                              doc="a leader closer than this to the goal senses no heading, m"),
     },

@@ -73,3 +73,6 @@ def check_locomotion(cfg, genome) -> None:
         roles = ", ".join(genome.role_names) or "none: the genome has no [[role]]"
         raise UserError(cfg.source, "locomotion.leader", repr(lo.leader),
                         f"a role of the genome {genome.name!r} ({roles})")
+    if lo.goal and lo.steer == "object" and not cfg.objects.items:
+        raise UserError(cfg.source, "locomotion.steer", "'object' without objects",
+                        "an [objects] items list, or steer = \"goal\"")

@@ -330,7 +330,8 @@ class Trial:
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
             travel=None if self.loco is None else self.loco.step(
-                poses, self.roles, inside, edges[linked_edges(edges, links, self.n)]),
+                poses, self.roles, inside, edges[linked_edges(edges, links, self.n)],
+                self.object_poses()),
         )
         wheels, self.last_forces = self.controller.step(sensing)
         wheels = self.sensor_noise.wheels(wheels)
@@ -548,10 +549,13 @@ def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
         return None
     from swarm_mj.controller.locomotion import Locomotion, LocomotionParams
     from swarm_mj.growth.roles import role_code
+    from swarm_mj.world.objects import footprint_radius
 
-    return Locomotion(LocomotionParams(np.asarray(lo.goal, dtype=float),
-                                       role_code(genome, lo.leader), lo.speed,
-                                       lo.arrive_radius), n)
+    items = cfg.objects.items
+    return Locomotion(LocomotionParams(
+        np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
+        lo.arrive_radius, steer=lo.steer,
+        object_radius=footprint_radius(items[0]) if items else 0.0), n)
 
 
 def _still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:

@@ -58,3 +58,20 @@ def test_move_creature_grows_then_travels_towards_the_goal_as_one():
     assert m["centroid_travel_m"] >= 0.4 and m["match_fraction_moving"] == 1.0
     assert m["links_lost"] == 0 and m["link_length_max_m"] < cfg.medium.cutoff
     assert 0.01 < m["centroid_speed_mps"] <= cfg.locomotion.speed
+
+
+def test_steering_to_an_object_needs_an_object(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(MOVE.read_text().replace('leader = "head"', 'leader = "head"\nsteer = "object"'))
+    with pytest.raises(UserError) as err:
+        load_experiment(bad)
+    assert err.value.where == "locomotion.steer"
+
+
+def test_push_box_moves_the_box_towards_its_goal_zone():
+    cfg = load_experiment(ROOT / "experiments" / "push_box.toml", ["locomotion.duration=60"])
+    start = np.hypot(*np.subtract(cfg.objects.items[0]["pos"], cfg.objects.goals[0]["pos"]))
+    m = run_trial(cfg, 0)
+    assert m["phenotype"] == "match" and m["t_travel_start_s"] is not None
+    assert m["object_goal_distance_m"] < start - 0.5  # pushed half a metre or more
+    assert m["match_fraction_moving"] == 1.0 and m["links_lost"] == 0

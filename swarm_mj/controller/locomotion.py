@@ -26,6 +26,10 @@ import numpy as np
 
 #: Hop count of a robot that holds no heading.
 NO_HEADING = 1 << 20
+#: A pushing leader is aligned when the object is within this angle of its way to the goal.
+PUSH_CONE = np.radians(25.0)
+#: ... and stops pushing when it is beyond this angle.
+PUSH_CONE_OUT = np.radians(70.0)
 
 
 @dataclass(frozen=True)
@@ -37,6 +41,39 @@ class LocomotionParams:
     leader: int
     speed: float
     arrive_radius: float = 0.0
+    steer: str = "goal"  # "goal": head for the goal; "object": push the object there
+    object_radius: float = 0.0  # m, the pushed object's footprint radius
+    standoff: float = 0.15  # m, how far behind the object a leader lines up
+    lookahead: float = 0.3  # m, beyond the object, where an aligned leader aims
+
+
+def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: LocomotionParams,
+                 pushing: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(M,) bearings (rad, arena frame) of leaders at ``pos`` (M, 2) that push the object
+    at ``obj`` (2,) towards ``goal`` (2,). With u the unit vector from the object to the
+    goal: a leader on the far side of the object whose direction to the object is within
+    :data:`PUSH_CONE` of u starts *pushing* (``pushing`` (M,) bool, its state from the
+    last tick; it stops beyond :data:`PUSH_CONE_OUT`, a hysteresis against chattering) and
+    aims at the point ``lookahead`` beyond the object on the line to the goal (so that a
+    sideways drift of the object is corrected); another leader on the far side backs off
+    to the point ``standoff`` behind the object; a leader on the goal's side goes round the
+    object on its own side. Returns ``(bearings (M,), pushing (M,))``."""
+    d = goal - obj
+    u = d / max(float(np.hypot(*d)), 1e-9)
+    perp = np.array([-u[1], u[0]])
+    rel = pos - obj
+    along, lat = rel @ u, rel @ perp
+    r = p.object_radius
+    cone = np.arctan2(np.abs(lat), -along)  # angle between (object - leader) and u
+    was = np.zeros(len(pos), dtype=bool) if pushing is None else pushing
+    aligned = (along < 0.0) & (cone < np.where(was, PUSH_CONE_OUT, PUSH_CONE))
+    behind = obj - u * (r + p.standoff)
+    side = np.where(lat >= 0.0, 1.0, -1.0)[:, None]
+    around = obj + side * perp * (r + p.standoff) - u * r
+    target = np.where(aligned[:, None], obj + u * p.lookahead,
+                      np.where((along < 0.0)[:, None], behind, around))
+    t = target - pos
+    return np.arctan2(t[:, 1], t[:, 0]), aligned
 
 
 def relay_agent(is_leader: bool, bearing: float, nbr_hop: np.ndarray,
@@ -114,16 +151,21 @@ class Locomotion:
         self.params = params
         self.relay = HeadingRelay(n)
         self.active = False
+        self.pushing = np.zeros(n, dtype=bool)  # (N,) a leader's push state (steer object)
 
     def step(self, poses: np.ndarray, roles: np.ndarray, inside: np.ndarray,
-             linked: np.ndarray) -> np.ndarray | None:
+             linked: np.ndarray, objects: np.ndarray | None = None) -> np.ndarray | None:
         """Relay one hop and return the (N, 2) travel velocities (arena frame, m/s), or
-        None while the goal is not lit. ``poses`` (N, 3), ``inside`` (N,) bool."""
+        None while the goal is not lit. ``poses`` (N, 3), ``inside`` (N,) bool;
+        ``objects`` (K, 3) object poses (``steer = "object"`` pushes the first)."""
         if not self.active:
             return None
         p = self.params
         to_goal = p.goal[None, :] - poses[:, :2]
         bearing = np.arctan2(to_goal[:, 1], to_goal[:, 0])
+        if p.steer == "object" and objects is not None and len(objects):
+            bearing, self.pushing = push_bearing(poses[:, :2], objects[0, :2], p.goal, p,
+                                                 self.pushing)
         far = np.hypot(to_goal[:, 0], to_goal[:, 1]) > p.arrive_radius
         leaders = (roles == p.leader) & inside & far
         self.relay.step(leaders, bearing, linked)

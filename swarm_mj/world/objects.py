@@ -158,9 +158,10 @@ class ObjectSet:
             geom = dict(name=f"object{k}", mass=it["mass"], rgba=[0.6, 0.4, 0.2, 1],
                         friction=[it["friction"], 0.005, 0.0001], condim=3,
                         contype=bits["contype"], conaffinity=bits["conaffinity"])
-            if fidelity == "wheeled":  # rests on the floor
-                geom["contype"] |= bits["floor"]
-                geom["conaffinity"] |= bits["floor"]
+            if fidelity == "wheeled":  # rests on the floor; its own friction rules there
+                geom["contype"] |= bits["floor"]  # (MuJoCo takes the larger of two geoms'
+                geom["conaffinity"] |= bits["floor"]  # friction, unless one has priority)
+                geom["priority"] = 2
             if it["kind"] == "box":
                 body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=list(it["size"]), **geom)
             else:
