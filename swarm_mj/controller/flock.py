@@ -124,6 +124,8 @@ class RobotView:
         bend_weight: (b,) its share of each triple's term (1 = middle, -1/2 = an end).
         drift: (2,) an extra drift velocity it chose, robot frame, m/s
             (:mod:`swarm_mj.controller.closing_motion`), or None.
+        travel: (2,) its travel velocity, robot frame, m/s (``controller.locomotion``),
+            or None.
     """
 
     rel: np.ndarray
@@ -139,6 +141,7 @@ class RobotView:
     bend: np.ndarray | None = None
     bend_weight: np.ndarray | None = None
     drift: np.ndarray | None = None
+    travel: np.ndarray | None = None
 
 
 @dataclass
@@ -159,6 +162,8 @@ class Sensing:
             (:func:`swarm_mj.controller.bending.chain_triples`); None = no bending.
         drift: (N, 2) extra drift velocities, world frame, m/s, added to the call drift
             (:mod:`swarm_mj.controller.closing_motion`); None = none.
+        travel: (N, 2) travel velocities, arena frame, m/s, added to the spring velocity
+            of spring-driven robots (:mod:`swarm_mj.controller.locomotion`); None = none.
     """
 
     poses: np.ndarray
@@ -172,6 +177,7 @@ class Sensing:
     calls: np.ndarray | None = None
     bend: np.ndarray | None = None
     drift: np.ndarray | None = None
+    travel: np.ndarray | None = None
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -374,6 +380,8 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
         bend=None if s.bend is None else _bend_view(s, i)[0],
         bend_weight=None if s.bend is None else _bend_view(s, i)[1],
         drift=None if s.drift is None else to_robot_frame(s.drift[i:i + 1], s.poses[i, 2:3])[0],
+        travel=None if s.travel is None else to_robot_frame(s.travel[i:i + 1],
+                                                            s.poses[i, 2:3])[0],
     )
 
 
@@ -418,6 +426,8 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
             drift = drift_towards(view.rel[j:j + 1], np.hypot(*view.rel[j]).reshape(1), p)
     if view.drift is not None:
         drift = view.drift[None] if drift is None else drift + view.drift[None]
+    if view.travel is not None:  # locomotion: travel velocity on top of the springs
+        drift = (np.zeros((1, 2)) if drift is None else drift) + view.travel[None]
     guide = view.centre[None]
     if p.call_guidance and lowest is not None:
         guide = view.rel[lowest:lowest + 1]
@@ -482,6 +492,9 @@ class FlockController:
         if s.drift is not None:
             extra = to_robot_frame(s.drift, yaw)
             drift = extra if drift is None else drift + extra
+        if s.travel is not None:  # locomotion: travel velocity on top of the springs
+            travel = to_robot_frame(s.travel, yaw)
+            drift = travel if drift is None else drift + travel
         wheels, self.mode, self.timer, self.patience = behaviour(
             force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
             self.patience, guide)

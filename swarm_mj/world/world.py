@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 
 from swarm_mj.errors import RunError
-from swarm_mj.world import raycast, robot
+from swarm_mj.world import objects, raycast, robot
 from swarm_mj.world.arena import build_spec, place_robots
 from swarm_mj.world.config import WorldConfig
 
@@ -44,14 +44,17 @@ class World:
         self.ir_range = float(cfg.ir_range)
         self.ir_angles = robot.IR_ANGLES.copy()
         t0 = time.perf_counter()
-        self.initial_poses = place_robots(cfg, rng)
+        self.initial_poses = place_robots(objects.placement_config(cfg), rng)
         spec = build_spec(cfg, self.initial_poses, physics_only=True)
+        self.objects = objects.ObjectSet.build(spec, cfg)  # None without objects
         t1 = time.perf_counter()
         self.model = spec.compile()
         t2 = time.perf_counter()
         self.data = mujoco.MjData(self.model)
         self._visual = None  # (spec, model, data, sensor addresses), built on demand
         m = self.model
+        if self.objects is not None:
+            self.objects.bind(m)
         n = self.n
 
         def ids(kind, fmt, model=m):
@@ -123,6 +126,7 @@ class World:
         """(spec, model, data, sensor addresses (N, 8)) of the full model, built once."""
         if self._visual is None:
             spec = build_spec(self.cfg, self.initial_poses)
+            objects.ObjectSet.build(spec, self.cfg)  # the same joints, in the same order
             # Compiling runs mj_forward once; its rangefinders (every ray against every
             # geom, O(N^2)) would be half the compile time at N = 3000 and are not read.
             flags = spec.option.disableflags
@@ -269,8 +273,11 @@ class World:
         d = self.data
         org, dirs = self.ir_origins()
         centres = d.geom_xpos[self._shell][:, :2]
-        return raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
-                            self._rects, self._circles, reach=self.robot_radius + 1e-3)
+        r = raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
+                         self._rects, self._circles, reach=self.robot_radius + 1e-3)
+        if self.objects is not None:  # movable objects (world/objects.py)
+            r = self.objects.see(d, org, dirs, r, self.ir_range)
+        return r
 
     def ir_ranges_mujoco(self) -> np.ndarray:
         """MuJoCo's rangefinders of the full model (:meth:`visual`) posed at the current state,

@@ -1,0 +1,174 @@
+"""Locomotion: a finished structure travels towards a goal as one creature.
+
+The choice made here (``docs/locomotion.md``): the robots whose role is the *leader* role
+(``[locomotion] leader``, e.g. ``head``) sense the goal's direction once the goal is lit
+(like the camera that gives the flock centre's direction); the **heading is passed along
+the links like a gradient**: every tick a robot of the structure that is not a leader takes
+the heading of the linked connection with the lowest hop count last tick (ties: the lowest
+robot index), one hop more. Headings are angles in the arena frame (the tracking system
+gives each robot its own yaw, as ARDebug did). A robot that holds a heading adds the
+travel velocity ``speed * (cos h, sin h)`` to its spring velocity (``controller.flock``):
+the whole structure translates while the springs keep its shape; a robot whose heading
+is lost (its links cut) stops travelling and is pulled by its springs only.
+
+Two paths compute the same thing, as everywhere in the controllers:
+
+- :func:`relay_agent`, the reference: one robot from its own view (is it a leader, its
+  bearing to the goal, its linked connections' last hop counts and headings);
+- :meth:`HeadingRelay.step`, all robots at once from the bulk arrays; a test checks both.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Hop count of a robot that holds no heading.
+NO_HEADING = 1 << 20
+#: A pushing leader is aligned when the object is within this angle of its way to the goal.
+PUSH_CONE = np.radians(25.0)
+#: ... and stops pushing when it is beyond this angle.
+PUSH_CONE_OUT = np.radians(70.0)
+
+
+@dataclass(frozen=True)
+class LocomotionParams:
+    """``goal`` (2,) m, arena frame; ``leader`` role code (growth/roles.py); ``speed`` m/s;
+    ``arrive_radius`` m: a leader closer than this to the goal senses no heading."""
+
+    goal: np.ndarray
+    leader: int
+    speed: float
+    arrive_radius: float = 0.0
+    steer: str = "goal"  # "goal": head for the goal; "object": push the object there
+    object_radius: float = 0.0  # m, the pushed object's footprint radius
+    standoff: float = 0.15  # m, how far behind the object a leader lines up
+    lookahead: float = 0.3  # m, beyond the object, where an aligned leader aims
+
+
+def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: LocomotionParams,
+                 pushing: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(M,) bearings (rad, arena frame) of leaders at ``pos`` (M, 2) that push the object
+    at ``obj`` (2,) towards ``goal`` (2,). With u the unit vector from the object to the
+    goal: a leader on the far side of the object whose direction to the object is within
+    :data:`PUSH_CONE` of u starts *pushing* (``pushing`` (M,) bool, its state from the
+    last tick; it stops beyond :data:`PUSH_CONE_OUT`, a hysteresis against chattering) and
+    aims at the point ``lookahead`` beyond the object on the line to the goal (so that a
+    sideways drift of the object is corrected); another leader on the far side backs off
+    to the point ``standoff`` behind the object; a leader on the goal's side goes round the
+    object on its own side. Returns ``(bearings (M,), pushing (M,))``."""
+    d = goal - obj
+    u = d / max(float(np.hypot(*d)), 1e-9)
+    perp = np.array([-u[1], u[0]])
+    rel = pos - obj
+    along, lat = rel @ u, rel @ perp
+    r = p.object_radius
+    cone = np.arctan2(np.abs(lat), -along)  # angle between (object - leader) and u
+    was = np.zeros(len(pos), dtype=bool) if pushing is None else pushing
+    aligned = (along < 0.0) & (cone < np.where(was, PUSH_CONE_OUT, PUSH_CONE))
+    behind = obj - u * (r + p.standoff)
+    side = np.where(lat >= 0.0, 1.0, -1.0)[:, None]
+    around = obj + side * perp * (r + p.standoff) - u * r
+    target = np.where(aligned[:, None], obj + u * p.lookahead,
+                      np.where((along < 0.0)[:, None], behind, around))
+    t = target - pos
+    return np.arctan2(t[:, 1], t[:, 0]), aligned
+
+
+def relay_agent(is_leader: bool, bearing: float, nbr_hop: np.ndarray,
+                nbr_heading: np.ndarray) -> tuple[int, float]:
+    """One robot's ``(hop, heading)`` this tick (the reference).
+
+    Args:
+        is_leader: it has the leader role, is in the structure and senses the goal.
+        bearing: its bearing to the goal, rad, arena frame (used by a leader only).
+        nbr_hop: (k,) last tick's hop counts of its linked connections, in neighbour
+            (robot index) order.
+        nbr_heading: (k,) their last headings, rad.
+    """
+    if is_leader:
+        return 0, float(bearing)
+    best, heading = NO_HEADING, float("nan")
+    for hop, h in zip(nbr_hop, nbr_heading, strict=True):
+        if hop + 1 < best and hop < NO_HEADING:
+            best, heading = int(hop) + 1, float(h)
+    return best, heading
+
+
+@dataclass
+class HeadingRelay:
+    """The heading relay of all N robots (the fast path).
+
+    ``hop`` (N,) int64 and ``heading`` (N,) rad: each robot's state after the last tick.
+    """
+
+    n: int
+    hop: np.ndarray = field(init=False)
+    heading: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        self.hop = np.full(self.n, NO_HEADING, dtype=np.int64)
+        self.heading = np.full(self.n, np.nan)
+
+    def step(self, leaders: np.ndarray, bearing: np.ndarray, linked: np.ndarray) -> None:
+        """One hop. ``leaders`` (N,) bool (leaders that sense the goal), ``bearing`` (N,)
+        rad, ``linked`` (K, 2) int: connections i < j whose two ends are linked."""
+        hop, heading = self.hop, self.heading
+        new_hop = np.full(self.n, NO_HEADING, dtype=np.int64)
+        new_heading = np.full(self.n, np.nan)
+        e = np.asarray(linked, dtype=np.int64).reshape(-1, 2)
+        if len(e):
+            owner = np.concatenate([e[:, 0], e[:, 1]])
+            other = np.concatenate([e[:, 1], e[:, 0]])
+            cand = hop[other] + 1
+            ok = hop[other] < NO_HEADING
+            owner, other, cand = owner[ok], other[ok], cand[ok]
+            if len(owner):
+                # the lowest hop, then the lowest neighbour index, per owner
+                order = np.lexsort((other, cand, owner))
+                owner, other, cand = owner[order], other[order], cand[order]
+                first = np.r_[True, owner[1:] != owner[:-1]]
+                new_hop[owner[first]] = cand[first]
+                new_heading[owner[first]] = heading[other[first]]
+        new_hop[leaders] = 0
+        new_heading[leaders] = bearing[leaders]
+        self.hop, self.heading = new_hop, new_heading
+
+    def velocities(self, speed: float) -> np.ndarray:
+        """(N, 2) travel velocities, arena frame, m/s (zero where no heading is held)."""
+        held = self.hop < NO_HEADING
+        h = np.where(held, self.heading, 0.0)
+        return np.where(held[:, None], speed * np.stack([np.cos(h), np.sin(h)], axis=-1), 0.0)
+
+
+class Locomotion:
+    """What the simulator keeps for locomotion: the goal, the relay, and whether the goal
+    is lit (travel on). ``roles`` (N,) int8 come from :func:`swarm_mj.growth.roles.assign_roles`.
+    """
+
+    def __init__(self, params: LocomotionParams, n: int):
+        self.params = params
+        self.relay = HeadingRelay(n)
+        self.active = False
+        self.pushing = np.zeros(n, dtype=bool)  # (N,) a leader's push state (steer object)
+
+    def step(self, poses: np.ndarray, roles: np.ndarray, inside: np.ndarray,
+             linked: np.ndarray, objects: np.ndarray | None = None) -> np.ndarray | None:
+        """Relay one hop and return the (N, 2) travel velocities (arena frame, m/s), or
+        None while the goal is not lit. ``poses`` (N, 3), ``inside`` (N,) bool;
+        ``objects`` (K, 3) object poses (``steer = "object"`` pushes the first)."""
+        if not self.active:
+            return None
+        p = self.params
+        to_goal = p.goal[None, :] - poses[:, :2]
+        bearing = np.arctan2(to_goal[:, 1], to_goal[:, 0])
+        if p.steer == "object" and objects is not None and len(objects):
+            bearing, self.pushing = push_bearing(poses[:, :2], objects[0, :2], p.goal, p,
+                                                 self.pushing)
+        far = np.hypot(to_goal[:, 0], to_goal[:, 1]) > p.arrive_radius
+        leaders = (roles == p.leader) & inside & far
+        self.relay.step(leaders, bearing, linked)
+        vel = self.relay.velocities(p.speed)
+        vel[~inside] = 0.0
+        return vel
