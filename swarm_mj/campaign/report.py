@@ -5,7 +5,8 @@ Per grid point: trials, successes (phenotype ``match`` and the stop rule reached
 success rate with its 95 % Wilson interval, median and IQR of ``t_complete_s`` and
 ``t_equilibrium_s``. Plots: the success rate (with its interval) against each swept
 dimension, the distribution of ``t_complete_s`` per grid point, and a heat map of the
-success rate when the grid has two dimensions.
+success rate when the grid has two dimensions. A campaign over structure sizes also gets
+the power-law fits of its times against size (:mod:`swarm_mj.campaign.scaling`).
 """
 
 from __future__ import annotations
@@ -311,6 +312,9 @@ def build_report(folder: Path) -> Path:
     ]
     for name, caption in plots:
         lines += [f"![{caption}]({name})", ""]
+    from swarm_mj.campaign.scaling import scaling_section
+
+    lines += scaling_section(manifest, rows, folder)
     path = folder / "report.md"
     path.write_text("\n".join(lines))
     return path
