@@ -201,7 +201,7 @@ class Trial:
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
         # roles and locomotion (controller/locomotion.py; off unless configured)
         self.roles = np.zeros(self.n, dtype=np.int8)
-        self.loco = _make_locomotion(cfg, self.genome, self.n)
+        self.loco = _make_locomotion(cfg, self.genome, self.n, self.world.robot_radius)
 
     def _load_genome(self):
         """The genome of the ``[genome]`` section; its errors name the experiment's keys."""
@@ -541,9 +541,9 @@ def run_trial(
     return metrics
 
 
-def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
+def _make_locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
     """The :class:`~swarm_mj.controller.locomotion.Locomotion` of ``[locomotion]``, or None
-    when it is off (no goal)."""
+    when it is off (no goal). ``robot_radius`` m."""
     lo = cfg.locomotion
     if not lo.goal:
         return None
@@ -555,7 +555,8 @@ def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
     return Locomotion(LocomotionParams(
         np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
         lo.arrive_radius, steer=lo.steer,
-        object_radius=footprint_radius(items[0]) if items else 0.0), n)
+        object_radius=footprint_radius(items[0]) if items else 0.0,
+        contact=footprint_radius(items[0]) + robot_radius + 0.02 if items else 0.0), n)
 
 
 def _still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:

@@ -45,6 +45,7 @@ class LocomotionParams:
     object_radius: float = 0.0  # m, the pushed object's footprint radius
     standoff: float = 0.15  # m, how far behind the object a leader lines up
     lookahead: float = 0.3  # m, beyond the object, where an aligned leader aims
+    contact: float = 0.0  # m, a leader this close to the object's centre touches it
 
 
 def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: LocomotionParams,
@@ -53,7 +54,9 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     at ``obj`` (2,) towards ``goal`` (2,). With u the unit vector from the object to the
     goal: a leader on the far side of the object whose direction to the object is within
     :data:`PUSH_CONE` of u starts *pushing* (``pushing`` (M,) bool, its state from the
-    last tick; it stops beyond :data:`PUSH_CONE_OUT`, a hysteresis against chattering) and
+    last tick; it stops beyond :data:`PUSH_CONE_OUT` unless it still touches the object,
+    closer than ``contact`` to its centre and not past it: a hysteresis against chattering,
+    and no backing off that would drag an object caught in the structure) and
     aims at the point ``lookahead`` beyond the object on the line to the goal (so that a
     sideways drift of the object is corrected); another leader on the far side backs off
     to the point ``standoff`` behind the object; a leader on the goal's side goes round the
@@ -66,7 +69,9 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     r = p.object_radius
     cone = np.arctan2(np.abs(lat), -along)  # angle between (object - leader) and u
     was = np.zeros(len(pos), dtype=bool) if pushing is None else pushing
+    touching = np.hypot(rel[:, 0], rel[:, 1]) < p.contact
     aligned = (along < 0.0) & (cone < np.where(was, PUSH_CONE_OUT, PUSH_CONE))
+    aligned |= was & touching & (along < 0.5 * r)
     behind = obj - u * (r + p.standoff)
     side = np.where(lat >= 0.0, 1.0, -1.0)[:, None]
     around = obj + side * perp * (r + p.standoff) - u * r
