@@ -466,7 +466,7 @@ def run_trial(
                 t_local = t  # every robot judges by itself that it is done
             k = trial.step_index
             history[k % (window + 1)] = trial.world.poses[:, :2]
-            done = False
+            done = lit = False
             if travel is not None and travel.started:
                 travel.record(t, trial.world.poses, trial.growth.links(), info.phenotype,
                               trial.object_poses())
@@ -476,14 +476,18 @@ def run_trial(
                 if done:
                     t_equilibrium = t - hold
                 if done and travel is not None:  # settled and still: the goal is lit
-                    done = False
+                    done, lit = False, True
                     trial.loco.active = True
                     travel.start(t, trial.world.poses, trial.growth.in_structure(),
                                  trial.growth.links())
             if per_tick or (done and at_end):
                 frame = trial.frame(info)
+                if lit:
+                    frame.events.append(f"goal lit at t={t:.1f}s: the travel starts")
                 if done:
-                    frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
+                    frame.events.append(
+                        f"stop: settled and still since t={t_equilibrium:.1f}s"
+                        if travel is None else f"stop: travel over at t={t:.1f}s")
                 for ob in per_tick:
                     ob.record(frame)
             if progress is not None:
