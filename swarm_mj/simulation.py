@@ -219,7 +219,7 @@ class Trial:
         self._triangulation = DelaunayCache()  # last tick's, repaired by flips
         # roles and locomotion (controller/locomotion.py; off unless configured)
         self.roles = np.zeros(self.n, dtype=np.int8)
-        self.loco = _make_locomotion(cfg, self.genome, self.n)
+        self.loco = _make_locomotion(cfg, self.genome, self.n, self.world.robot_radius)
 
     def _load_genome(self):
         """The genome of the ``[genome]`` section; its errors name the experiment's keys."""
@@ -500,7 +500,7 @@ def run_trial(
                 t_local = t  # every robot judges by itself that it is done
             k = trial.step_index
             history[k % (window + 1)] = trial.world.poses[:, :2]
-            done = False
+            done = lit = False
             if travel is not None and travel.started:
                 travel.record(t, trial.world.poses, trial.growth.links(), info.phenotype,
                               trial.object_poses())
@@ -510,14 +510,18 @@ def run_trial(
                 if done:
                     t_equilibrium = t - hold
                 if done and travel is not None:  # settled and still: the goal is lit
-                    done = False
+                    done, lit = False, True
                     trial.loco.active = True
                     travel.start(t, trial.world.poses, trial.growth.in_structure(),
                                  trial.growth.links())
             if per_tick or (done and at_end):
                 frame = trial.frame(info)
+                if lit:
+                    frame.events.append(f"goal lit at t={t:.1f}s: the travel starts")
                 if done:
-                    frame.events.append(f"stop: settled and still since t={t_equilibrium:.1f}s")
+                    frame.events.append(
+                        f"stop: settled and still since t={t_equilibrium:.1f}s"
+                        if travel is None else f"stop: travel over at t={t:.1f}s")
                 for ob in per_tick:
                     ob.record(frame)
             if progress is not None:
@@ -575,9 +579,9 @@ def run_trial(
     return metrics
 
 
-def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
+def _make_locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
     """The :class:`~swarm_mj.controller.locomotion.Locomotion` of ``[locomotion]``, or None
-    when it is off (no goal)."""
+    when it is off (no goal). ``robot_radius`` m."""
     lo = cfg.locomotion
     if not lo.goal:
         return None
@@ -589,7 +593,8 @@ def _make_locomotion(cfg: ExperimentConfig, genome, n: int):
     return Locomotion(LocomotionParams(
         np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
         lo.arrive_radius, steer=lo.steer,
-        object_radius=footprint_radius(items[0]) if items else 0.0), n)
+        object_radius=footprint_radius(items[0]) if items else 0.0,
+        contact=footprint_radius(items[0]) + robot_radius + 0.02 if items else 0.0), n)
 
 
 def _still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:
