@@ -111,17 +111,24 @@ MODEL_STAGES = (("sense", "world", "ir_ranges"),
                 ("physics", "world", "step"))
 
 
-def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
-    """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds)``, and the
-    process CPU seconds of the ticks in ``spent["cpu"]``. The stage
+def _time_model(trial, ticks: int) -> tuple[dict[str, float], float, list]:
+    """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds, the wheel
+    speeds of every tick's World.step)``, and the process CPU seconds of the ticks in
+    ``spent["cpu"]``. The stage
     functions are wrapped on the instances (and ``pruned_delaunay`` in the simulation
     module) for the run only; "other" is the rest of ``Trial.tick``."""
+    import numpy as np
+
     import swarm_mj.simulation as sim
 
     spent = {name: 0.0 for name, _, _ in MODEL_STAGES}
 
+    wheel_speeds: list = []
+
     def timed(name, f):
         def wrapper(*a, **k):
+            if name == "physics":
+                wheel_speeds.append(np.array(a[0], dtype=float))
             t0 = time.perf_counter()
             try:
                 return f(*a, **k)
@@ -149,21 +156,44 @@ def _time_model(trial, ticks: int) -> tuple[dict[str, float], float]:
                 delattr(getattr(trial, owner), attr)
     spent["other"] = total - sum(spent.values())
     spent["cpu"] = cpu
-    return spent, total
+    return spent, total, wheel_speeds
 
 
-def bare_physics_seconds(world, steps: int) -> float:
-    """Wall seconds of ``steps`` bare ``mj_step`` calls on ``world.model`` and a copy of
-    ``world.data`` (the current state and controls; nothing else runs in the loop)."""
+def bare_physics_seconds(world, start, wheel_speeds: list) -> float:
+    """Wall seconds of the bare ``mj_step`` calls that :meth:`World.step` made for
+    ``wheel_speeds`` (one ``(N, 2)`` array per tick, rad/s) from the state ``start`` (a
+    copy of ``world.data`` taken before those ticks): the same model, states, controls and
+    number of steps, with nothing but ``mj_step`` and a copy of the recorded controls into
+    ``ctrl`` in the timed loop. The controls are recorded first by replaying the ticks'
+    ``World.step`` on a copy of ``start`` (untimed)."""
     import copy
 
     import mujoco
+    import numpy as np
 
-    m, d = world.model, copy.copy(world.data)
-    step = mujoco.mj_step
+    m = world.model
+    calls: list[tuple[np.ndarray, int]] = []  # (ctrl, nstep) of every mj_step call
+    real_step = mujoco.mj_step
+
+    def recording_step(model, data, nstep=1):
+        calls.append((data.ctrl.copy(), nstep))
+        real_step(model, data, nstep)
+
+    saved = world.data
+    world.data = copy.copy(start)
+    mujoco.mj_step = recording_step
+    try:
+        for w in wheel_speeds:
+            world.step(w)
+    finally:
+        mujoco.mj_step = real_step
+        world.data = saved
+    d = copy.copy(start)
+    ctrl = d.ctrl
     t0 = time.perf_counter()
-    for _ in range(steps):
-        step(m, d)
+    for c, nstep in calls:
+        ctrl[:] = c
+        real_step(m, d, nstep)
     return time.perf_counter() - t0
 
 
@@ -186,9 +216,12 @@ def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
     build = time.perf_counter() - t0
     for _ in range(warmup):
         trial.tick()
-    spent, total = _time_model(trial, ticks)
+    import copy
+
     world = trial.world
-    bare = bare_physics_seconds(world, ticks * world.cfg.substeps)
+    start = copy.copy(world.data)
+    spent, total, wheel_speeds = _time_model(trial, ticks)
+    bare = bare_physics_seconds(world, start, wheel_speeds)
     sim = ticks * world.cfg.control_period
     names = [name for name, _, _ in MODEL_STAGES] + ["other"]
     return {
