@@ -13,6 +13,8 @@
 
 from __future__ import annotations
 
+import math
+
 from swarm_mj.errors import UserError
 
 
@@ -76,3 +78,13 @@ def check_locomotion(cfg, genome) -> None:
     if lo.goal and lo.steer == "object" and not cfg.objects.items:
         raise UserError(cfg.source, "locomotion.steer", "'object' without objects",
                         "an [objects] items list, or steer = \"goal\"")
+    if lo.goal and lo.steer == "object" and cfg.objects.goals:
+        # success is judged at the first goal zone: the leaders must push towards it
+        zone = cfg.objects.goals[0]
+        gap = math.hypot(lo.goal[0] - zone["pos"][0], lo.goal[1] - zone["pos"][1])
+        if gap > zone["radius"]:
+            raise UserError(cfg.source, "locomotion.goal",
+                            f"[{lo.goal[0]:g}, {lo.goal[1]:g}], {gap:.3g} m from the centre "
+                            "of objects.goals[0]",
+                            f"a goal inside that zone (radius {zone['radius']:g} m), where "
+                            "the pushed object is judged")

@@ -387,7 +387,8 @@ class Trial:
         if self.loco is None:
             return None
         goals = self.cfg.objects.goals
-        zone = goals[0] if goals and self.cfg.objects.items else None
+        # the pushed object is judged in the first goal zone (steer = "object" only)
+        zone = goals[0] if goals and self.cfg.objects.items and lo.steer == "object" else None
         return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
                              zone=zone)
 

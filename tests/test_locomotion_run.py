@@ -75,3 +75,11 @@ def test_push_box_moves_the_box_towards_its_goal_zone():
     assert m["phenotype"] == "match" and m["t_travel_start_s"] is not None
     assert m["object_goal_distance_m"] < start - 0.5  # pushed half a metre or more
     assert m["match_fraction_moving"] == 1.0 and m["links_lost"] == 0
+
+
+def test_pushing_towards_a_point_outside_the_judged_zone_is_refused():
+    push = ROOT / "experiments" / "push_box.toml"
+    with pytest.raises(UserError) as err:
+        load_experiment(push, ["locomotion.goal=[0.0, 1.0]"])
+    assert err.value.where == "locomotion.goal"
+    assert "objects.goals[0]" in str(err.value)

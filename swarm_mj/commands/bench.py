@@ -103,6 +103,11 @@ def model_trial(n: int, experiment: str = DEFAULT_EXPERIMENT, seed: int = 0,
     return Trial(cfg, seed), side
 
 
+#: Experiment keys the model benchmark sets itself (refused in ``--set``), and from what.
+BENCH_SET_KEYS = {"world.n_robots": "--robots", "world.fidelity": "--fidelity",
+                  "world.arena_size": "--robots (at the experiment's density)",
+                  "world.placement_size": "--robots (the whole arena)"}
+
 #: The stages of ``Trial.tick`` timed by ``bench_model``: (name, owner attribute, method).
 MODEL_STAGES = (("sense", "world", "ir_ranges"),
                 ("nbrhood", None, "pruned_delaunay"),
@@ -320,6 +325,11 @@ def main(args: argparse.Namespace) -> int:
                         "ticks >= 1, warm-up >= 0")
     if args.json and args.only != "model":
         raise UserError("--json", "", "without --only model", "--only model --json")
+    for item in args.set:  # the bench sets these itself, from --robots and --fidelity
+        key = item.split("=", 1)[0].strip()
+        if key in BENCH_SET_KEYS:
+            raise UserError("--set", "", repr(item), f"a key other than {key}, which the "
+                            f"bench sets from {BENCH_SET_KEYS[key]}")
     args.robots = _int_list(args.robots) if isinstance(args.robots, str) else args.robots
     if isinstance(args.fidelity, str):
         args.fidelity = ["planar", "wheeled"] if args.fidelity == "both" else [args.fidelity]

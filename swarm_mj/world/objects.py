@@ -29,6 +29,10 @@ import numpy as np
 from swarm_mj.errors import UserError
 
 GRAVITY = 9.81
+#: The lowest object, m: its top must rise above the plane of the robots' IR sensors
+#: (``robot.IR_HEIGHT`` = 0.035 m) for the analytic ray cast, which treats an object as a
+#: prism of its footprint, to see exactly what MuJoCo's rangefinders see.
+MIN_HEIGHT = 0.04
 _ITEM_KEYS = {"box": {"kind", "pos", "size", "mass", "friction", "yaw"},
               "cylinder": {"kind", "pos", "radius", "height", "mass", "friction", "yaw"}}
 
@@ -67,9 +71,14 @@ def check_item(source: str, key: str, item: Any) -> dict:
     if kind == "box":
         out["size"] = _vec(source, f"{key}.size", item.get("size"), 3, 0.005,
                            "half extents [hx, hy, hz] in m")
+        if 2.0 * out["size"][2] < MIN_HEIGHT:
+            raise UserError(source, f"{key}.size[2]", f"{out['size'][2]:g}",
+                            f"a half height >= {MIN_HEIGHT / 2:g} m (the object must rise "
+                            "above the robots' IR sensors)")
     else:
         r = _num(source, f"{key}.radius", item.get("radius"), 0.005, "a radius in m")
-        h = _num(source, f"{key}.height", item.get("height", 0.08), 0.01, "a height in m")
+        h = _num(source, f"{key}.height", item.get("height", 0.08), MIN_HEIGHT,
+                 "a height in m (the object must rise above the robots' IR sensors)")
         out["size"] = (r, h / 2.0)
     return out
 
@@ -100,8 +109,19 @@ def mean_radius(item: dict) -> float:
     return float(item["size"][0])
 
 
+def _obstacle_gap(x: float, y: float, obstacle: dict) -> float:
+    """Distance from the point ``(x, y)`` to a static obstacle's footprint (an axis-aligned
+    box of half extents ``size``, or a disc of ``radius``), m; 0 inside it."""
+    ox, oy = obstacle["pos"]
+    if obstacle["kind"] == "box":
+        hx, hy = obstacle["size"]
+        return math.hypot(max(abs(x - ox) - hx, 0.0), max(abs(y - oy) - hy, 0.0))
+    return max(math.hypot(x - ox, y - oy) - obstacle["radius"], 0.0)
+
+
 def check_placement(source: str, items, arena_size, obstacles) -> None:
-    """Objects inside the arena and clear of each other (one-line error otherwise)."""
+    """Objects inside the arena and clear of each other and of the static obstacles (the
+    disc that covers each object's footprint; one-line error otherwise)."""
     w, h = (float(v) / 2.0 for v in arena_size)
     for k, it in enumerate(items):
         x, y = it["pos"]
@@ -115,6 +135,10 @@ def check_placement(source: str, items, arena_size, obstacles) -> None:
             if math.hypot(x - o["pos"][0], y - o["pos"][1]) < r + footprint_radius(o):
                 raise UserError(source, f"objects.items[{k}].pos", f"[{x:g}, {y:g}]",
                                 f"a position clear of objects.items[{j}]")
+        for j, obstacle in enumerate(obstacles):
+            if _obstacle_gap(x, y, obstacle) < r:
+                raise UserError(source, f"objects.items[{k}].pos", f"[{x:g}, {y:g}]",
+                                f"a position clear of world.obstacles[{j}]")
 
 
 def placement_config(cfg):

@@ -34,3 +34,11 @@ def test_model_json_has_the_keys(capsys, fidelity):
 
 def test_json_needs_only_model():
     assert main(["bench", "--only", "physics", "--json"]) == 2
+
+
+def test_set_refuses_the_keys_the_bench_sets_itself(capsys):
+    assert main(["bench", "--only", "model", "--robots", "9", "--set",
+                 "world.n_robots=30"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["swarm-mj bench: error: --set: found 'world.n_robots=30', expected a key "
+                   "other than world.n_robots, which the bench sets from --robots"]

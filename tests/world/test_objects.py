@@ -26,6 +26,10 @@ CYL = check_item("t.toml", "objects.items[1]", {"kind": "cylinder", "pos": [0.3,
     ({"kind": "cylinder", "pos": [0, 0], "radius": 0.1, "size": 1}, "objects.items[0].size"),
     ({"kind": "cylinder", "pos": [0], "radius": 0.1}, "objects.items[0].pos"),
     ({"kind": "cylinder", "pos": [0, 0], "radius": "big"}, "objects.items[0].radius"),
+    # lower than the IR sensors' plane: the robots could not see it
+    ({"kind": "box", "pos": [0, 0], "size": [0.1, 0.1, 0.01]}, "objects.items[0].size[2]"),
+    ({"kind": "cylinder", "pos": [0, 0], "radius": 0.1, "height": 0.02},
+     "objects.items[0].height"),
 ])
 def test_bad_object_tables_name_the_key(item, where):
     with pytest.raises(UserError) as err:
@@ -45,6 +49,16 @@ def test_defaults_goals_and_placement_checks():
         check_placement("t", (BOX,), (0.2, 1.0), ())
     with pytest.raises(UserError, match="clear of objects.items"):
         check_placement("t", (BOX, {**CYL, "pos": (0.1, 0.0)}), (1.0, 1.0), ())
+    # static obstacles: the box's footprint disc (radius 0.1166 m) against a box and a disc
+    wall = {"kind": "box", "pos": (0.15, 0.0), "size": (0.05, 0.3)}  # 0.10 m away
+    post = {"kind": "cylinder", "pos": (0.0, -0.15), "radius": 0.05}  # 0.10 m away
+    with pytest.raises(UserError, match=r"items\[0\].pos: found \[0, 0\], expected a position "
+                       r"clear of world.obstacles\[0\]"):
+        check_placement("t", (BOX,), (1.0, 1.0), (wall,))
+    with pytest.raises(UserError, match=r"clear of world.obstacles\[1\]"):
+        check_placement("t", (BOX,), (1.0, 1.0), ({**wall, "pos": (0.3, 0.0)}, post))
+    check_placement("t", (BOX,), (1.0, 1.0), ({**wall, "pos": (0.3, 0.0)},
+                                              {**post, "pos": (0.0, -0.3)}))
 
 
 @pytest.mark.parametrize("fidelity", ["planar", "wheeled"])
