@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj.growth.closing import agent_env
+from swarm_mj.growth.closing import PEER, agent_env
 from swarm_mj.growth.ports import OPEN
 
 #: Below this distance from the line ab (m), a robot steps to the left of a -> b.
@@ -41,13 +41,35 @@ def closing_partners(genome, inside: np.ndarray, grad: np.ndarray, in_state: np.
     ``out_state`` are the growth state, (N, P). Sorted by (a, b), without duplicates.
 
     This is what each robot learns from its connections' announcements; the simulator
-    lists the pairs once, and each robot uses only those among its own connections.
+    lists the pairs once, and each robot uses only those among its own connections. Each
+    acceptor's condition is evaluated once, over all askers' gradients at a time
+    (:meth:`~swarm_mj.growth.expr.Node.vector`), so the Python work is per acceptor, not
+    per pair; :func:`closing_partners_reference` is the pair-by-pair definition.
     """
-    rows: set[tuple[int, int]] = set()
+    rows = []
     for p, cond in genome.closing.items():
         asks = np.flatnonzero(inside & (out_state[:, p] == OPEN))
         if not len(asks):
             continue
+        peers = grad[asks, p].astype(np.int64)
+        for b in np.flatnonzero(inside & (in_state[:, p] == OPEN)):
+            env: dict = agent_env(genome, grad[b], in_state[b], out_state[b], 0)
+            env[PEER] = peers
+            hit = np.broadcast_to(np.asarray(cond.vector(env), dtype=bool), asks.shape)
+            a = asks[hit & (asks != b)]
+            rows.append(np.stack([a, np.full_like(a, b)], axis=1))
+    if not rows:
+        return np.zeros((0, 2), dtype=np.int64)
+    return np.unique(np.concatenate(rows).astype(np.int64), axis=0).reshape(-1, 2)
+
+
+def closing_partners_reference(genome, inside: np.ndarray, grad: np.ndarray,
+                               in_state: np.ndarray, out_state: np.ndarray) -> np.ndarray:
+    """:func:`closing_partners` pair by pair, each condition evaluated on one scalar
+    environment: the definition the fast path is tested against."""
+    rows: set[tuple[int, int]] = set()
+    for p, cond in genome.closing.items():
+        asks = np.flatnonzero(inside & (out_state[:, p] == OPEN))
         takes = np.flatnonzero(inside & (in_state[:, p] == OPEN))
         for b in takes:
             for a in asks:

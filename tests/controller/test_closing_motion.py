@@ -1,6 +1,7 @@
 """motion.closing_make_way: robots between two closing partners make way (fast == reference)."""
 
 import numpy as np
+import pytest
 
 from swarm_mj.controller import (
     DriveParams,
@@ -10,7 +11,12 @@ from swarm_mj.controller import (
     robot_step,
     robot_view,
 )
-from swarm_mj.controller.closing_motion import closing_partners, make_way, make_way_robot
+from swarm_mj.controller.closing_motion import (
+    closing_partners,
+    closing_partners_reference,
+    make_way,
+    make_way_robot,
+)
 from swarm_mj.controller.flock import directed_edges
 from swarm_mj.growth import OPEN, load_genome
 from swarm_mj.growth.ports import CLOSED
@@ -112,3 +118,22 @@ def test_the_drift_moves_a_spring_driven_robot_in_both_controller_paths():
     for i in range(n):
         w = robot_step(robot_view(s, i, owner, other, eidx), 0, 0.0, p)[0]
         np.testing.assert_allclose(w, moved[i], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("preset, params", [("ring", {"xN": 6}), ("ladder", {"xN": 4})])
+def test_partners_fast_path_equals_the_pair_by_pair_definition(preset, params):
+    genome = load_genome(preset, params)
+    rng = np.random.default_rng(7)
+    found = 0
+    for _ in range(200):  # random growth states: many askers and acceptors at once
+        n = int(rng.integers(2, 30))
+        p = genome.n_ports
+        inside = rng.random(n) < 0.8
+        grad = rng.integers(-1, 8, (n, p)).astype(np.int32)
+        in_state = rng.choice(np.array([OPEN, CLOSED], dtype=np.int8), (n, p))
+        out_state = rng.choice(np.array([OPEN, CLOSED], dtype=np.int8), (n, p))
+        fast = closing_partners(genome, inside, grad, in_state, out_state)
+        ref = closing_partners_reference(genome, inside, grad, in_state, out_state)
+        assert fast.dtype == ref.dtype and fast.tolist() == ref.tolist()
+        found += len(ref)
+    assert found > 100  # the states did hold partners
