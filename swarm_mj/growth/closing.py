@@ -26,7 +26,7 @@ import numpy as np
 
 from swarm_mj.errors import UserError
 from swarm_mj.growth.expr import BOOL, INT, ExprError, Node, parse_expression
-from swarm_mj.growth.ports import BUSY, OPEN, gradient_name, port_names
+from swarm_mj.growth.ports import BUSY, OPEN, agent_names
 
 #: The name of the recruiter's gradient in an acceptance condition.
 PEER = "peer"
@@ -74,12 +74,7 @@ def agent_env(genome, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndar
               peer: int) -> dict[str, int]:
     """The names of one agent's acceptance condition: parameters, its gradients and port
     states (rows of shape ``(P,)``), and ``peer``."""
-    env: dict[str, int] = dict(genome.params)
-    for k, t in enumerate(genome.port_names):
-        env[gradient_name(t)] = int(grad[k])
-        pin, pout = port_names(t)
-        env[pin] = int(in_state[k])
-        env[pout] = int(out_state[k])
+    env = agent_names(genome, grad, in_state, out_state)
     env[PEER] = int(peer)
     return env
 

@@ -30,3 +30,16 @@ def gradient_name(port_type: str) -> str:
 def port_names(port_type: str) -> tuple[str, str]:
     """The input and output port names of a port type: ``X`` -> ``("X_in", "X_out")``."""
     return f"{port_type}_in", f"{port_type}_out"
+
+
+def agent_names(genome, grad, in_state, out_state) -> dict[str, int]:
+    """The names one agent's expressions can read, with their values: the genome's
+    parameters, and per port type its gradient and its two port states (the agent's rows
+    ``grad``, ``in_state``, ``out_state``, each of shape ``(P,)``)."""
+    env: dict[str, int] = dict(genome.params)
+    for k, t in enumerate(genome.port_names):
+        env[gradient_name(t)] = int(grad[k])
+        pin, pout = port_names(t)
+        env[pin] = int(in_state[k])
+        env[pout] = int(out_state[k])
+    return env

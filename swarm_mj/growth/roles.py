@@ -31,7 +31,7 @@ import numpy as np
 
 from swarm_mj.errors import UserError
 from swarm_mj.growth.expr import BOOL, ExprError, Node, parse_expression
-from swarm_mj.growth.ports import gradient_name, port_names
+from swarm_mj.growth.ports import agent_names, gradient_name, port_names
 
 #: Role code of an agent that meets no role's condition.
 NO_ROLE = 0
@@ -94,12 +94,7 @@ def parse_roles(data: object, types: Mapping[str, str], src: str
 def role_of_agent(genome, grad: np.ndarray, in_state: np.ndarray,
                   out_state: np.ndarray) -> int:
     """The role code of ONE agent from its own rows ``(P,)`` (the reference)."""
-    env: dict[str, int] = dict(genome.params)
-    for k, t in enumerate(genome.port_names):
-        env[gradient_name(t)] = int(grad[k])
-        pin, pout = port_names(t)
-        env[pin] = int(in_state[k])
-        env[pout] = int(out_state[k])
+    env = agent_names(genome, grad, in_state, out_state)
     for rule in genome.roles:
         if rule.when.scalar(env):
             return rule.code
