@@ -289,7 +289,8 @@ def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
         return value
     if kind == "pair":
         if not isinstance(value, (list, tuple)) or len(value) not in (0, 2):
-            raise UserError(source, key, _type_name(value), "a pair [width, height] in m")
+            shape = "[width, height]" if key.endswith("_size") else "[x, y]"
+            raise UserError(source, key, _type_name(value), f"a pair {shape} in m")
         return tuple(_check_number(source, f"{key}[{i}]", v, spec, False) for i, v in
                      enumerate(value))
     if kind == "params":

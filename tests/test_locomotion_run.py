@@ -83,3 +83,10 @@ def test_pushing_towards_a_point_outside_the_judged_zone_is_refused():
         load_experiment(push, ["locomotion.goal=[0.0, 1.0]"])
     assert err.value.where == "locomotion.goal"
     assert "objects.goals[0]" in str(err.value)
+
+
+def test_a_goal_that_is_not_a_point_names_the_key_and_a_point():
+    with pytest.raises(UserError) as err:
+        load_experiment(MOVE, ["locomotion.goal=[1]"])
+    assert str(err.value).endswith("locomotion.goal: found [1] (list), expected a pair [x, y] "
+                                   "in m")

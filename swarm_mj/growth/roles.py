@@ -49,6 +49,10 @@ class RoleRule:
     code: int  # 1 + index of name in the genome's role_names
 
 
+#: The most distinct role names a genome may have (codes 1..MAX_ROLES fit in int8).
+MAX_ROLES = 126
+
+
 def parse_roles(data: object, types: Mapping[str, str], src: str
                 ) -> tuple[tuple[RoleRule, ...], tuple[str, ...]]:
     """The ``[[role]]`` array of a genome file -> (rules in file order, distinct names in
@@ -86,6 +90,9 @@ def parse_roles(data: object, types: Mapping[str, str], src: str
         if "note" in tab and not isinstance(tab["note"], str):
             raise UserError(src, f"{where}.note", repr(tab["note"]), "a string")
         if name not in names:
+            if len(names) >= MAX_ROLES:  # role codes are int8, 0 = no role
+                raise UserError(src, f"{where}.name", repr(name),
+                                f"at most {MAX_ROLES} distinct role names")
             names.append(name)
         rules.append(RoleRule(name, cond, when, names.index(name) + 1))
     return tuple(rules), tuple(names)
