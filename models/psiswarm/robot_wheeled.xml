@@ -13,6 +13,9 @@
   Only the sensor's own body is skipped by a rangefinder, so the sites sit on the rim and all
   child bodies (wheels) are inside the rim, behind the ray's origin.
   Top speed 0.2 m/s = max wheel speed 13.333 rad/s x wheel radius 0.015 m.
+  The chassis slides in x, y, z and turns about z (no roll, no pitch), on its two wheels alone;
+  the casters are drawn only. The wheels collide with nothing by their bits: a scene pairs each
+  with its floor (<contact><pair>, as scene.xml and swarm_mj.world.robot.add_floor_pairs do).
 -->
 <mujoco model="psiswarm_wheeled">
   <compiler angle="radian"/>
@@ -29,22 +32,25 @@
       </default>
     </default>
     <default class="floor_contact">
-      <!-- wheels and casters touch the floor (contype 1), not robots or walls -->
-      <geom contype="1" conaffinity="1" rgba="0.05 0.05 0.05 1"/>
+      <!-- wheels touch the floor through explicit pairs only, never robots or walls -->
+      <geom contype="0" conaffinity="0" rgba="0.05 0.05 0.05 1"/>
       <default class="wheel">
         <geom type="ellipsoid" size="0.015 0.015 0.004" friction="1.0 0.005 0.0001" mass="0.01"/>
       </default>
       <default class="caster">
-        <geom type="sphere" size="0.005" condim="1" priority="1" friction="0 0 0" mass="0.002"/>
+        <geom type="sphere" size="0.005" group="1" mass="0"/>
       </default>
     </default>
   </default>
   <worldbody>
-    <!-- Wheeled: free body on two hinge wheels (velocity actuators) with friction contacts on
-         the floor and two frictionless casters (condim 1, higher priority), as in MuJoCo's
-         model/car/car.xml. -->
+    <!-- Wheeled: a body that slides in x, y, z and turns about z, on two hinge wheels
+         (velocity actuators) with friction contacts on the floor; the casters are drawn
+         only (nothing to hold level without roll and pitch). -->
     <body name="robot" childclass="psiswarm">
-      <freejoint name="root"/>
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="y" type="slide" axis="0 1 0"/>
+      <joint name="z" type="slide" axis="0 0 1"/>
+      <joint name="yaw" type="hinge" axis="0 0 1"/>
       <inertial pos="0 0 0.02" mass="0.25" diaginertia="0.000205 0.000205 0.000365"/>
       <geom name="shell" type="cylinder" size="0.054 0.0175" pos="0 0 0.0225" mass="0"/>
       <geom name="top" class="visual" type="cylinder" size="0.05 0.001" pos="0 0 0.041" rgba="0.9 0.9 0.9 1"/>

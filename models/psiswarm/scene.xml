@@ -14,4 +14,8 @@
     <light pos="0 0 1" dir="0 0 -1"/>
     <camera name="top" pos="0 0 0.6" xyaxes="1 0 0 0 1 0"/>
   </worldbody>
+  <contact>
+    <pair geom1="floor" geom2="left_wheel" condim="3" friction="1 1 0.005 0.0001 0.0001"/>
+    <pair geom1="floor" geom2="right_wheel" condim="3" friction="1 1 0.005 0.0001 0.0001"/>
+  </contact>
 </mujoco>

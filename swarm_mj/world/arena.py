@@ -120,8 +120,8 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False
                ) -> mujoco.MjSpec:
     """The whole scene as an ``MjSpec`` (not compiled). Robot i is named ``r<i>_...``.
 
-    ``physics_only``: without the robots' visual-only geoms and rangefinders, and (planar)
-    without their IR sites (``robot.add_robot``, :func:`physics_parts`); same dynamics."""
+    ``physics_only``: without the robots' visual-only geoms, rangefinders and IR sites
+    (``robot.add_robot``, :func:`physics_parts`); same dynamics."""
     spec = mujoco.MjSpec()
     spec.modelname = f"swarm_{cfg.fidelity}_{len(poses)}"
     spec.compiler.degree = False
@@ -129,6 +129,11 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     if cfg.fidelity == "planar":
         spec.option.gravity = [0.0, 0.0, 0.0]  # no z dof: gravity would do nothing anyway
+    else:
+        # Newton converges in one iteration per island from a cold start as from a warm one
+        # (each robot is its own island); the warm start's extra cost evaluation was ~a
+        # quarter of the constraint solve (docs/performance.md, "A lighter wheeled robot")
+        spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_WARMSTART
     W, H = cfg.arena_size
     wb = spec.worldbody
     wb.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE,
@@ -174,16 +179,17 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False
     spec.stat.extent = span
     visuals, sites = physics_parts(cfg.fidelity) if physics_only else (True, True)
     add_robots(spec, poses, cfg.fidelity, cfg.ir_range, visuals=visuals, sites=sites)
+    if cfg.fidelity == "wheeled":
+        robot.add_floor_pairs(spec, len(poses))
     spec.memory = memory_bytes(len(poses), cfg.fidelity)
     return spec
 
 
 def physics_parts(fidelity: str) -> tuple[bool, bool]:
-    """(visuals, sites) of a robot in the physics model. The planar IR sites are posed by
+    """(visuals, sites) of a robot in the physics model: neither. The IR sites are posed by
     ``World`` from the body pose (the same arithmetic as MuJoCo's, bit for bit, checked by
-    tests/world/test_physics_model.py); the wheeled robot keeps its sites (a tilted body's
-    site frames are not reproduced bit for bit)."""
-    return (False, fidelity != "planar")
+    tests/world/test_physics_model.py; both robots turn about z only)."""
+    return (False, False)
 
 
 def memory_bytes(n: int, fidelity: str) -> int:
@@ -197,6 +203,8 @@ def memory_bytes(n: int, fidelity: str) -> int:
     16 KiB nbody + 32 MiB; planar 10,000 robots ~0.7 GiB, wheeled (3 bodies each) ~4.7 GiB
     (virtual: only what a step uses is touched)."""
     nbody = n * (1 if fidelity == "planar" else 3) + 5  # + world and 4 wall bodies
+    # (wheeled: the wheel bodies are outside the broad phase since the floor pairs; the
+    # arena is still sized for all bodies)
     return 5 * nbody * nbody + 16 * 1024 * nbody + 32 * 1024 * 1024
 
 

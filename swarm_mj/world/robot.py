@@ -16,8 +16,13 @@ IR sensors     8 rangefinder sites on the rim (r = 0.054, z = 0.035), pointing o
                +18, +54, +90, +144, -144, -90, -54, -18 degrees (ir0..ir7,
                counter-clockwise from front-left): a quasi-regular ring, denser at the front
 top speed      0.2 m/s = max wheel speed 13.333 rad/s x wheel radius 0.015 m
-mass           0.25 kg chassis (+ 2 x 0.01 kg wheels, 2 x 0.002 kg casters when wheeled)
+mass           0.25 kg chassis (+ 2 x 0.01 kg wheels when wheeled)
 =============  ====================================================================
+
+The wheeled robot's chassis slides in x, y and z and turns about z (it cannot roll or pitch),
+and rides on its two wheels alone: the casters of the real robot, which only keep it level,
+are drawn but do not touch the floor (docs/performance.md, "A lighter wheeled robot": two
+floor contacts per robot instead of four, 6 dofs instead of 8, a third of the physics time).
 
 A rangefinder skips only its own body's geoms, so the sites sit exactly on the rim: the own
 shell is skipped and the own wheels (child bodies) lie behind the ray's origin.
@@ -59,8 +64,13 @@ KV_WHEEL = 0.02
 WHEEL_ARMATURE = 1e-4
 
 #: Collision bits: contype/conaffinity 1 = floor contacts, 2 = robot/wall/obstacle contacts.
+#: The wheels have neither: each touches the floor through an explicit contact pair
+#: (:func:`add_floor_pairs`), so the 2 N wheel bodies stay out of MuJoCo's broad phase.
 FLOOR_BIT = 1
 BODY_BIT = 2
+#: Wheel-floor friction (sliding, torsional, rolling): the pairs' friction, and the wheel
+#: geoms' (which collide with nothing by themselves).
+WHEEL_FRICTION = (1.0, 0.005, 0.0001)
 
 _SHELL_RGBA = (0.15, 0.15, 0.18, 1.0)
 _BLACK = (0.05, 0.05, 0.05, 1.0)
@@ -115,7 +125,8 @@ def add_robot(
     planar: the body carries slide x, slide y (world axes) and hinge yaw joints whose ``ref``
     is the placement, so ``qpos`` of the three joints is the absolute pose (x, y, yaw); three
     joint velocity actuators ``vx``, ``vy``, ``wz`` take world-frame targets.
-    wheeled: a free body at the placement with two hinge wheels ``left``/``right`` and
+    wheeled: the same joints plus a slide ``z`` (between y and yaw; gravity on), no roll or
+    pitch, and two hinge wheels ``left``/``right`` with friction contacts on the floor and
     velocity actuators on them (ctrl = wheel angular speed, rad/s).
 
     What the dynamics never read can be left out (the physics model ``World`` steps;
@@ -131,14 +142,13 @@ def add_robot(
     body.mass = MASS
     body.ipos = [0.0, 0.0, 0.02]
     body.inertia = list(INERTIA)
-    if fidelity == "planar":
-        c, s = math.cos(yaw), math.sin(yaw)
-        # Joint axes are in the body frame (rotated by yaw): choose them so they are world x, y.
-        body.add_joint(name=p + "x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[c, -s, 0], ref=x)
-        body.add_joint(name=p + "y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[s, c, 0], ref=y)
-        body.add_joint(name=p + "yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], ref=yaw)
-    else:
-        body.add_freejoint(name=p + "root")
+    c, s = math.cos(yaw), math.sin(yaw)
+    # Joint axes are in the body frame (rotated by yaw): choose them so they are world x, y.
+    body.add_joint(name=p + "x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[c, -s, 0], ref=x)
+    body.add_joint(name=p + "y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[s, c, 0], ref=y)
+    if fidelity != "planar":
+        body.add_joint(name=p + "z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
+    body.add_joint(name=p + "yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], ref=yaw)
     hz = (SHELL_Z[1] - SHELL_Z[0]) / 2
     body.add_geom(
         name=p + "shell",
@@ -161,13 +171,13 @@ def add_robot(
                                     trntype=mujoco.mjtTrn.mjTRN_JOINT)
             act.set_to_velocity(kv=kv)
         return
-    _add_wheels_and_casters(spec, body, p)
+    _add_wheels(spec, body, p)
 
 
 def _add_visuals_and_ir(spec, body, p, fidelity, ir_range, visuals) -> None:
     """The 8 IR sites of one robot; with ``visuals``, its visual-only geoms and its 8
-    rangefinders too (in the order of the full robot: top, heading, sites and sensors, wheel
-    discs)."""
+    rangefinders too (in the order of the full robot: top, heading, sites and sensors, the
+    planar robot's wheel discs or the wheeled robot's casters)."""
     R = ROBOT_RADIUS
     if not visuals:
         for k, (d, quat) in enumerate(zip(_IR_DIRS, _IR_QUATS, strict=True)):
@@ -192,16 +202,16 @@ def _add_visuals_and_ir(spec, body, p, fidelity, ir_range, visuals) -> None:
             _visual(body, f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
                     size=[WHEEL_RADIUS, WHEEL_HALF_WIDTH, 0], pos=[0, sy * AXLE_TRACK / 2,
                     WHEEL_RADIUS], quat=_WHEEL_QUAT, rgba=_BLACK)
+    else:  # drawn only: the chassis cannot tilt, so nothing holds it level
+        for cx, name in ((CASTER_X, "caster_front"), (-CASTER_X, "caster_back")):
+            _visual(body, p + name, type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                    size=[CASTER_RADIUS, 0, 0], pos=[cx, 0, CASTER_RADIUS], rgba=_BLACK)
 
 
-def _add_wheels_and_casters(spec, body, p) -> None:
-    """The wheeled robot's casters, wheel bodies, hinges and wheel actuators."""
+def _add_wheels(spec, body, p) -> None:
+    """The wheeled robot's wheel bodies, hinges and wheel actuators (the casters are
+    visual-only: :func:`_add_visuals_and_ir`)."""
     wheel_quat = _WHEEL_QUAT
-    for cx, name in ((CASTER_X, "caster_front"), (-CASTER_X, "caster_back")):
-        body.add_geom(name=p + name, type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                      size=[CASTER_RADIUS, 0, 0], pos=[cx, 0, CASTER_RADIUS],
-                      contype=FLOOR_BIT, conaffinity=FLOOR_BIT, condim=1, priority=1,
-                      friction=[0, 0, 0], mass=0.002, rgba=_BLACK)
     for side, sy in (("left", 1), ("right", -1)):
         wheel = body.add_body(name=f"{p}{side}_wheel", pos=[0, sy * AXLE_TRACK / 2,
                               WHEEL_RADIUS], quat=wheel_quat)
@@ -209,10 +219,27 @@ def _add_wheels_and_casters(spec, body, p) -> None:
                         armature=WHEEL_ARMATURE)
         wheel.add_geom(name=f"{p}{side}_wheel", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
                        size=[WHEEL_RADIUS, WHEEL_RADIUS, WHEEL_HALF_WIDTH],
-                       contype=FLOOR_BIT, conaffinity=FLOOR_BIT, condim=3,
-                       friction=[1.0, 0.005, 0.0001], mass=0.01, rgba=_BLACK)
+                       contype=0, conaffinity=0, condim=3,
+                       friction=list(WHEEL_FRICTION), mass=0.01, rgba=_BLACK)
         act = spec.add_actuator(name=p + side, target=p + side,
                                 trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_velocity(kv=KV_WHEEL)
         act.ctrllimited = 1
         act.ctrlrange = [-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED]
+
+
+def add_floor_pairs(spec: mujoco.MjSpec, n: int, floor: str = "floor") -> None:
+    """The wheel-floor contacts of wheeled robots 0..n-1 (names ``r<i>_``) in ``spec``: an
+    explicit pair ``r<i>_<side>_floor`` per wheel, condim 3, friction :data:`WHEEL_FRICTION`
+    (what MuJoCo's mixing of the floor's default friction (1, 0.005, 0.0001) and the wheel's
+    gave when both had contype 1), MuJoCo's default solref/solimp, as the geom defaults.
+
+    Explicit pairs skip the broad phase: with the wheels collidable by bits, the 2 N wheel
+    bodies were broad-phase candidates (sweep and prune over 3 N bodies, ~1 ms per step at
+    N = 1000) though a wheel touches nothing but the floor."""
+    slide, spin, roll = WHEEL_FRICTION
+    for i in range(n):
+        for side in ("left", "right"):
+            spec.add_pair(name=f"r{i}_{side}_floor", geomname1=floor,
+                          geomname2=f"r{i}_{side}_wheel", condim=3,
+                          friction=[slide, slide, spin, roll, roll])

@@ -65,24 +65,19 @@ class World:
         J, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR
         self._body = ids(mujoco.mjtObj.mjOBJ_BODY, "r{}_robot")
         self._shell = ids(mujoco.mjtObj.mjOBJ_GEOM, "r{}_shell")
+        # IR sites are not in the physics model: posed from the body (ir_site_frames)
+        self._site_pos, self._site_quat = ir_site_frames()
+        jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
+        self._q = np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
+        self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
         if cfg.fidelity == "planar":
-            # IR sites are not in the physics model: posed from the body (ir_site_frames)
-            self._site = None
-            self._site_pos, self._site_quat = ir_site_frames()
-            jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
-            self._q = np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
-            self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
             self._act = np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
                                  axis=1).reshape(n, 3)
             packed = np.arange(3 * n).reshape(n, 3)
             self._packed = (m.nq == m.nu == 3 * n and np.array_equal(self._q, packed)
                             and np.array_equal(self._act, packed))
         else:
-            self._site = np.stack([ids(mujoco.mjtObj.mjOBJ_SITE, f"r{{}}_ir{k}")
-                                   for k in range(robot.N_IR)], axis=1).reshape(n, robot.N_IR)
-            root = ids(J, "r{}_root")
-            self._q0 = m.jnt_qposadr[root] if n else np.zeros(0, dtype=int)
-            self._v0 = m.jnt_dofadr[root] if n else np.zeros(0, dtype=int)
+            self._vz = m.jnt_dofadr[ids(J, "r{}_z")] if n else np.zeros(0, dtype=int)
             self._act = np.stack([ids(A, "r{}_left"), ids(A, "r{}_right")],
                                  axis=1).reshape(n, 2)
         # Static obstacles (walls, boxes, cylinders) for the fast ray cast, in 2D.
@@ -209,38 +204,23 @@ class World:
         its collisions, so nothing else changes in the model."""
         x = self.cfg.arena_size[0] / 2 + 10.0 + 0.5 * int(i)
         q, v = self.data.qpos, self.data.qvel
-        if self.cfg.fidelity == "planar":
-            q[self._q[i, 0]], q[self._q[i, 1]] = x, 0.0
-            v[self._v[i]] = 0.0
-        else:
-            q[self._q0[i]], q[self._q0[i] + 1] = x, 0.0
-            v[self._v0[i]:self._v0[i] + 6] = 0.0
+        q[self._q[i, 0]], q[self._q[i, 1]] = x, 0.0
+        v[self._v[i]] = 0.0
+        if self.cfg.fidelity != "planar":
+            v[self._vz[i]] = 0.0
         mujoco.mj_kinematics(self.model, self.data)
 
     @property
     def poses(self) -> np.ndarray:
         """(N, 3) x, y (m), yaw (rad, in [-pi, pi))."""
-        q = self.data.qpos
-        if self.cfg.fidelity == "planar":
-            out = q[self._q].copy()
-        else:
-            a = self._q0
-            w, x, y, z = (q[a + 3], q[a + 4], q[a + 5], q[a + 6])
-            yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-            out = np.column_stack([q[a], q[a + 1], yaw])
+        out = self.data.qpos[self._q]
         out[:, 2] = (out[:, 2] + np.pi) % (2 * np.pi) - np.pi
         return out
 
     @property
     def velocities(self) -> np.ndarray:
         """(N, 3) vx, vy (world frame, m/s), yaw rate (rad/s)."""
-        v = self.data.qvel
-        if self.cfg.fidelity == "planar":
-            return v[self._v].copy()
-        a = self._v0
-        rz = self.data.xmat[self._body].reshape(-1, 3, 3)[:, 2, :]  # world z row of R
-        wz = np.einsum("ni,ni->n", rz, np.column_stack([v[a + 3], v[a + 4], v[a + 5]]))
-        return np.column_stack([v[a], v[a + 1], wz])
+        return self.data.qvel[self._v]
 
     def kinetic_energy(self) -> float:
         """Planar kinetic energy of the robot bodies, summed (J): m v^2/2 + I_z w^2/2."""
@@ -257,16 +237,10 @@ class World:
 
     def ir_origins(self) -> tuple[np.ndarray, np.ndarray]:
         """(N, 8, 2) origins (m) and (N, 8, 2) unit directions (x, y) of the IR rays, world
-        frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``. Planar: posed
+        frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``, posed
         here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`)."""
-        d = self.data
-        if self._site is None:
-            b = self._body
-            return pose_sites(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos,
-                              self._site_quat)
-        org = d.site_xpos[self._site][..., :2]
-        mat = d.site_xmat[self._site]
-        return org, np.stack([mat[..., 2], mat[..., 5]], axis=-1)
+        d, b = self.data, self._body
+        return pose_sites(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
 
     def ir_ranges_fast(self) -> np.ndarray:
         """The culled analytic ray cast (``raycast.cast``) on the current site poses."""

@@ -29,6 +29,8 @@ def _spec(fidelity, poses, how):
             robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, cfg.ir_range)
     else:
         arena.add_robots(spec, poses, fidelity, cfg.ir_range, *how)
+    if fidelity == "wheeled":
+        robot.add_floor_pairs(spec, len(poses))
     return spec
 
 

@@ -1,6 +1,6 @@
-"""The physics model ``World`` steps (no visual-only geoms, no rangefinders, planar: no IR
+"""The physics model ``World`` steps (no visual-only geoms, no rangefinders, no IR
 sites) against the full model (``World.visual``), the reference: same masses and inertias,
-the same trajectory bit for bit, and the planar IR sites posed from the body pose with
+the same trajectory bit for bit, and the IR sites posed from the body pose with
 exactly MuJoCo's numbers."""
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def test_physics_model_steps_like_the_full_model(fidelity):
         mujoco.mj_step(full, fdata)
         assert np.array_equal(world.data.qpos, fdata.qpos)
         assert np.array_equal(world.data.qvel, fdata.qvel)
-        contacts = max(contacts, world.data.ncon - (0 if fidelity == "planar" else 4 * 40))
+        contacts = max(contacts, world.data.ncon - (0 if fidelity == "planar" else 2 * 40))
     assert contacts > 0
 
 

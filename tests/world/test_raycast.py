@@ -12,11 +12,7 @@ from swarm_mj.world import World, WorldConfig, raycast
 
 def _set_pose(world: World, i: int, x: float, y: float, yaw: float) -> None:
     d = world.data
-    if world.cfg.fidelity == "planar":
-        d.qpos[world._q[i]] = (x, y, yaw)
-    else:
-        a = world._q0[i]
-        d.qpos[a:a + 7] = (x, y, 0.0, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+    d.qpos[world._q[i]] = (x, y, yaw)  # both robots: slide x, slide y, hinge yaw
     mujoco.mj_forward(world.model, world.data)
 
 
