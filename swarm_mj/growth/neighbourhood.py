@@ -241,9 +241,10 @@ def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     return np.stack([key // m, key % m], axis=1).astype(e.dtype)
 
 
-#: Below this many agents ``pruned_delaunay`` ignores its cache (measured, CPU time per call
-#: with the graph: 100 agents 0.61 ms with the flips, 0.63 ms with Qhull; 300: 0.69 / 1.20).
-CACHE_MIN_AGENTS = 200
+#: Below this many agents ``pruned_delaunay`` ignores its cache (measured on the bench's
+#: trial, wall time per call with the graph, best of 6 x 300 ticks on a loaded machine:
+#: 50 agents 0.52 ms with the flips, 0.46 ms with Qhull; 100: 0.44 / 0.64; 200: 1.1 / 1.3).
+CACHE_MIN_AGENTS = 100
 
 
 def _length(d: np.ndarray) -> np.ndarray:

@@ -67,6 +67,7 @@ class World:
         self._shell = ids(mujoco.mjtObj.mjOBJ_GEOM, "r{}_shell")
         # IR sites are not in the physics model: posed from the body (ir_site_frames)
         self._site_pos, self._site_quat = ir_site_frames()
+        assert not np.any(self._site_quat[:, 3]), "pose_sites_z needs horizontal site z axes"
         jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
         self._q = np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
         self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
@@ -104,7 +105,7 @@ class World:
             circles, dtype=float).reshape(-1, 3)
 
     def _warning_count(self) -> int:
-        return int(np.sum(self.data.warning.number))
+        return int(self.data.warning.number.sum())
 
     # -- API ----------------------------------------------------------------------------
     @property
@@ -159,7 +160,8 @@ class World:
         w = np.asarray(wheel_speeds, dtype=float)
         if w.shape != (self.n, 2):
             raise ValueError(f"wheel_speeds: shape {w.shape}, expected ({self.n}, 2)")
-        w = np.clip(w, -self.max_wheel_speed, self.max_wheel_speed)
+        # = np.clip (the same values, NaN included), with less call overhead
+        w = np.minimum(np.maximum(w, -self.max_wheel_speed), self.max_wheel_speed)
         m, d = self.model, self.data
         if self.cfg.fidelity == "planar":
             v = self.wheel_radius * (w[:, 0] + w[:, 1]) / 2
@@ -189,7 +191,7 @@ class World:
 
     def _check(self) -> None:
         d = self.data
-        if not np.all(np.isfinite(d.qpos)):
+        if not np.isfinite(d.qpos).all():
             bad = np.flatnonzero(~np.isfinite(d.qpos))[:5]
             raise RunError(f"physics blow-up at t={d.time:.4f}: non-finite qpos at {bad.tolist()}")
         count = self._warning_count()
@@ -238,9 +240,10 @@ class World:
     def ir_origins(self) -> tuple[np.ndarray, np.ndarray]:
         """(N, 8, 2) origins (m) and (N, 8, 2) unit directions (x, y) of the IR rays, world
         frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``, posed
-        here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`)."""
+        here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`, through its
+        z-rotation form :func:`pose_sites_z`: both robots turn about z only)."""
         d, b = self.data, self._body
-        return pose_sites(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
+        return pose_sites_z(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
 
     def ir_ranges_fast(self) -> np.ndarray:
         """The culled analytic ray cast (``raycast.cast``) on the current site poses."""
@@ -309,3 +312,29 @@ def pose_sites(xpos, xmat, xquat, site_pos, site_quat) -> tuple[np.ndarray, np.n
     zx = 2 * (q1 * q3 + q0 * q2)
     zy = 2 * (q2 * q3 - q0 * q1)
     return np.stack([x, y], axis=-1), np.stack([zx, zy], axis=-1)
+
+
+def pose_sites_z(xpos, xmat, xquat, site_pos, site_quat) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`pose_sites` for bodies rotated about z only and sites whose quaternion has no
+    z component (``site_quat[:, 3] == 0``: horizontal z axes, as the IR sites): the same
+    values with the terms that are exact zeros left out (``xquat[:, 1:3]``, ``xmat[:, [2,
+    5]]`` and ``site_quat[:, 3]``; adding or subtracting an exact zero changes no bit of a
+    non-zero float, and a zero result may differ only in its sign, which the ray cast treats
+    alike). Half the numpy passes of :func:`pose_sites`; tests/world/test_physics_model.py
+    checks the two equal."""
+    p0, p1 = xpos[:, 0:1], xpos[:, 1:2]
+    m0, m1, m3, m4 = xmat[:, 0:1], xmat[:, 1:2], xmat[:, 3:4], xmat[:, 4:5]
+    a0, a3 = xquat[:, 0:1], xquat[:, 3:4]
+    v0, v1 = site_pos[:, 0], site_pos[:, 1]
+    b0, b1, b2 = site_quat[:, 0], site_quat[:, 1], site_quat[:, 2]
+    out = np.empty((len(xpos), len(site_pos), 2))
+    dirs = np.empty((len(xpos), len(site_pos), 2))
+    np.add(m0 * v0 + m1 * v1, p0, out=out[..., 0])
+    np.add(m3 * v0 + m4 * v1, p1, out=out[..., 1])
+    q0 = a0 * b0
+    q1 = a0 * b1 - a3 * b2
+    q2 = a0 * b2 + a3 * b1
+    q3 = a3 * b0
+    np.multiply(2, q1 * q3 + q0 * q2, out=dirs[..., 0])
+    np.multiply(2, q2 * q3 - q0 * q1, out=dirs[..., 1])
+    return out, dirs

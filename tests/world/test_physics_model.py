@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.world import World, WorldConfig
-from swarm_mj.world.world import pose_sites
+from swarm_mj.world.world import pose_sites, pose_sites_z
 
 
 def _world(fidelity, n=40, seed=3):
@@ -65,7 +65,8 @@ def test_ir_origins_are_the_full_models_sites(fidelity):
 def test_pose_sites_is_mujocos_arithmetic_for_any_yaw():
     world = _world("planar", n=1)
     full, fdata = world.visual()
-    yaws = np.random.default_rng(0).uniform(-4, 4, 300)
+    yaws = np.concatenate([np.random.default_rng(0).uniform(-4, 4, 300),
+                           np.arange(-4, 5) * np.pi / 2])  # and axis-aligned rays
     site = [mujoco.mj_name2id(full, mujoco.mjtObj.mjOBJ_SITE, f"r0_ir{k}") for k in range(8)]
     body = world._body[0]
     for yaw in yaws:
@@ -75,6 +76,12 @@ def test_pose_sites_is_mujocos_arithmetic_for_any_yaw():
                                full.site_pos[site], full.site_quat[site])
         assert np.array_equal(org[0], fdata.site_xpos[site][:, :2])
         assert np.array_equal(dirs[0], fdata.site_xmat[site][:, [2, 5]])
+        # the z-rotation form World uses: the same bits (signs of zeros included)
+        org_z, dirs_z = pose_sites_z(fdata.xpos[[body]], fdata.xmat[[body]],
+                                     fdata.xquat[[body]], full.site_pos[site],
+                                     full.site_quat[site])
+        assert np.array_equal(org_z.view(np.int64), org.view(np.int64))
+        assert np.array_equal(dirs_z.view(np.int64), dirs.view(np.int64))
 
 
 def test_the_physics_model_has_no_visual_only_geoms():
