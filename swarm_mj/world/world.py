@@ -65,6 +65,8 @@ class World:
         J, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR
         self._body = ids(mujoco.mjtObj.mjOBJ_BODY, "r{}_robot")
         self._shell = ids(mujoco.mjtObj.mjOBJ_GEOM, "r{}_shell")
+        # the same rows as slices where the ids are evenly spaced (as built: views, no gather)
+        self._body_rows, self._shell_rows = _rows(self._body), _rows(self._shell)
         # IR sites are not in the physics model: posed from the body (ir_site_frames)
         self._site_pos, self._site_quat = ir_site_frames()
         assert not np.any(self._site_quat[:, 3]), "pose_sites_z needs horizontal site z axes"
@@ -242,14 +244,14 @@ class World:
         frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``, posed
         here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`, through its
         z-rotation form :func:`pose_sites_z`: both robots turn about z only)."""
-        d, b = self.data, self._body
+        d, b = self.data, self._body_rows
         return pose_sites_z(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
 
     def ir_ranges_fast(self) -> np.ndarray:
         """The culled analytic ray cast (``raycast.cast``) on the current site poses."""
         d = self.data
         org, dirs = self.ir_origins()
-        centres = d.geom_xpos[self._shell][:, :2]
+        centres = d.geom_xpos[self._shell_rows, :2]
         r = raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
                          self._rects, self._circles, reach=self.robot_radius + 1e-3)
         if self.objects is not None:  # movable objects (world/objects.py)
@@ -268,6 +270,17 @@ class World:
         r = d.sensordata[self._full()[3]].copy()
         r[r < 0] = self.ir_range
         return np.minimum(r, self.ir_range)
+
+
+def _rows(ids: np.ndarray):
+    """``ids`` (K,) as a ``slice`` selecting the same rows in the same order when they are
+    evenly spaced and increasing (indexing with it gives a view, not a copy), else ``ids``."""
+    if len(ids) < 2:
+        return ids
+    step = int(ids[1] - ids[0])
+    if step < 1 or not np.array_equal(np.diff(ids), np.full(len(ids) - 1, step)):
+        return ids
+    return slice(int(ids[0]), int(ids[-1]) + 1, step)
 
 
 def ir_site_frames() -> tuple[np.ndarray, np.ndarray]:
