@@ -104,3 +104,21 @@ def test_packed_planar_step_equals_the_indexed_one():
         b.step(speeds)
         assert np.array_equal(a.data.qpos, b.data.qpos)
         assert np.array_equal(a.data.ctrl, b.data.ctrl)
+
+
+def test_rows_select_the_same_rows_as_the_ids():
+    """``World`` reads robot bodies and shells through ``_rows``: a slice where the ids are
+    evenly spaced (a view), the ids otherwise; either way the same rows in the same order."""
+    from swarm_mj.world.world import _rows
+
+    a = np.arange(60.0).reshape(20, 3)
+    for ids in ([5], [2, 5, 8, 11], [1, 2, 3], [3, 2, 1], [1, 2, 4], [4, 4]):
+        ids = np.array(ids)
+        rows = _rows(ids)
+        assert np.array_equal(a[rows], a[ids])
+        assert isinstance(rows, slice) == (len(ids) > 1 and ids[1] > ids[0]
+                                           and len(set(np.diff(ids))) == 1)
+    for fidelity in ("planar", "wheeled"):
+        world = _world(fidelity, n=12)
+        assert isinstance(world._body_rows, slice) and isinstance(world._shell_rows, slice)
+        assert np.array_equal(world.data.xpos[world._body_rows], world.data.xpos[world._body])
