@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarm_mj.errors import UserError
-from swarm_mj.growth.expr import BOOL, INT, ExprError, Node, parse_expression
+from swarm_mj.growth.expr import INT, Node, parse_condition
 from swarm_mj.growth.ports import BUSY, OPEN, agent_names
 
 #: The name of the recruiter's gradient in an acceptance condition.
@@ -57,13 +57,8 @@ def parse_closing(spec: object, ports: tuple[str, ...], types: Mapping[str, str]
         where = f"genome.closing.{name}"
         if name not in ports:
             raise UserError(src, where, "an unknown port type", f"one of {list(ports)}")
-        if not isinstance(text, str):
-            raise UserError(src, where, f"{text!r} ({type(text).__name__})",
-                            "an acceptance condition string, e.g. \"peer == 0\"")
-        try:
-            out[ports.index(name)] = parse_expression(text, cond_types, BOOL)
-        except ExprError as err:
-            raise UserError(src, where, f"{err.found} in {text!r}", err.expected) from None
+        out[ports.index(name)] = parse_condition(
+            text, cond_types, src, where, "an acceptance condition string, e.g. \"peer == 0\"")
     if len(out) == len(ports):
         raise UserError(src, "genome.closing", "every port type closing",
                         "at least one port type that grows the tree")

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj.errors import UserError
 from swarm_mj.growth.ports import STATE_CODES
 
 INT, BOOL, STATE = "int", "bool", "state"
@@ -469,6 +470,19 @@ def parse_expression(text: str, types: Mapping[str, str], want: str | None = Non
     if want is not None and node.type != want:
         raise ExprError(f"a {node.type} expression", f"a {want} expression", 1)
     return node
+
+
+def parse_condition(text: object, types: Mapping[str, str], src: str, where: str,
+                    what: str = "a condition string") -> Node:
+    """The boolean condition ``text`` of genome field ``where`` (file ``src``), parsed with the
+    names in ``types``; a value that is not a string, or not a boolean expression over those
+    names, is a :class:`UserError` naming ``where`` (``what`` says what a string should be)."""
+    if not isinstance(text, str):
+        raise UserError(src, where, f"{text!r} ({type(text).__name__})", what)
+    try:
+        return parse_expression(text, types, BOOL)
+    except ExprError as err:
+        raise UserError(src, where, f"{err.found} in {text!r}", err.expected) from None
 
 
 @dataclass(frozen=True)

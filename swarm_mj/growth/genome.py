@@ -23,7 +23,6 @@ import numpy as np
 from swarm_mj.errors import UserError, did_you_mean
 from swarm_mj.growth.closing import parse_closing
 from swarm_mj.growth.expr import (
-    BOOL,
     INT,
     KEYWORDS,
     STATE,
@@ -31,7 +30,7 @@ from swarm_mj.growth.expr import (
     ExprError,
     Node,
     parse_action,
-    parse_expression,
+    parse_condition,
 )
 from swarm_mj.growth.ports import (
     BUSY,
@@ -358,13 +357,7 @@ def compile_genome(data: Mapping, src: str, overrides: Mapping[str, object] | No
         rd = _check_table(rd, src, where)
         _check_keys(rd, _RULE_KEYS, src, where)
         when = rd.get("when", "true")
-        if not isinstance(when, str):
-            raise UserError(src, f"{where}.when", _fmt(when), "a condition string")
-        try:
-            cond = parse_expression(when, types, BOOL)
-        except ExprError as err:
-            raise UserError(src, f"{where}.when", f"{err.found} in {when!r}",
-                            err.expected) from None
+        cond = parse_condition(when, types, src, f"{where}.when")
         do = rd.get("do")
         if isinstance(do, str):
             do = [do]

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarm_mj.errors import UserError
-from swarm_mj.growth.expr import BOOL, ExprError, Node, parse_expression
+from swarm_mj.growth.expr import Node, parse_condition
 from swarm_mj.growth.ports import agent_names, gradient_name, port_names
 
 #: Role code of an agent that meets no role's condition.
@@ -80,13 +80,7 @@ def parse_roles(data: object, types: Mapping[str, str], src: str
                             'a role name made of letters, digits and _, e.g. "head" '
                             '(not "none")')
         when = tab.get("when", "true")
-        if not isinstance(when, str):
-            raise UserError(src, f"{where}.when", repr(when), "a condition string")
-        try:
-            cond = parse_expression(when, types, BOOL)
-        except ExprError as err:
-            raise UserError(src, f"{where}.when", f"{err.found} in {when!r}",
-                            err.expected) from None
+        cond = parse_condition(when, types, src, f"{where}.when")
         if "note" in tab and not isinstance(tab["note"], str):
             raise UserError(src, f"{where}.note", repr(tab["note"]), "a string")
         if name not in names:

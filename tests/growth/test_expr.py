@@ -2,7 +2,16 @@
 
 import pytest
 
-from swarm_mj.growth.expr import BOOL, INT, STATE, ExprError, parse_action, parse_expression
+from swarm_mj.errors import UserError
+from swarm_mj.growth.expr import (
+    BOOL,
+    INT,
+    STATE,
+    ExprError,
+    parse_action,
+    parse_condition,
+    parse_expression,
+)
 from swarm_mj.growth.ports import BUSY, CLOSED, OPEN
 
 TYPES = {"x_g": INT, "y_g": INT, "xN": INT, "X_in": STATE, "X_out": STATE}
@@ -59,3 +68,15 @@ def test_actions():
             parse_action(bad, TYPES, targets)
     assert parse_action("X_in := X_out", TYPES, targets).value.scalar(ENV) == BUSY
     assert CLOSED == 2
+
+
+def test_a_genome_condition_is_parsed_or_refused_in_one_line_naming_its_field():
+    """Rules, roles and closing conditions share parse_condition: the same messages."""
+    assert parse_condition("x_g == 0", TYPES, "g.toml", "rule[0].when").type == BOOL
+    with pytest.raises(UserError) as err:
+        parse_condition(5, TYPES, "g.toml", "rule[3].when")
+    assert str(err.value).startswith("g.toml: rule[3].when: found 5 (int)")
+    assert "expected a condition string" in str(err.value)
+    with pytest.raises(UserError) as err:
+        parse_condition("x_g + 1", TYPES, "g.toml", "role[0].when")
+    assert err.value.where == "role[0].when" and "in 'x_g + 1'" in str(err.value)

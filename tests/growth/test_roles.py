@@ -63,6 +63,7 @@ def test_a_genome_without_roles_gives_no_role():
     ([{"name": "none"}], "role[0].name"),
     ([{"name": "head", "colour": "red"}], "role[0].colour"),
     ([{"name": "head", "when": "z_g == 0"}], "role[0].when"),
+    ([{"name": "head", "when": 5}], "role[0].when"),
     # role codes are int8: a 127th distinct name is refused
     ([{"name": f"r{k}"} for k in range(127)], "role[126].name"),
 ])
