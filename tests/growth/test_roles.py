@@ -32,6 +32,22 @@ def test_moving_creature_differentiates_head_and_feet_along_the_structure():
     assert roles.tolist() == [head, 0, 0, 0, 0, 0, foot, 0, foot, NO_ROLE]
 
 
+def test_pushing_creature_makes_the_middle_of_the_body_its_pusher():
+    g = load_genome("pushing_creature")
+    assert g.role_names == ("pusher", "foot")
+    grad = np.array([[0, -1], [1, 0], [2, -1], [3, 0], [4, -1],
+                     [-1, 1], [-1, 2], [-1, 1], [-1, 2], [-1, -1]])
+    z = np.zeros_like(grad, dtype=np.int8)
+    pusher, foot = role_code(g, "pusher"), role_code(g, "foot")
+    assert assign_roles(g, grad, z, z).tolist() == [0, 0, pusher, 0, 0, 0, foot, 0, foot,
+                                                    NO_ROLE]
+    # the middle follows the body's length: xN = 7 puts the pusher at x_g = 3
+    g7 = load_genome("pushing_creature", {"xN": 7})
+    grad7 = np.array([[k, -1] for k in range(7)])
+    z7 = np.zeros_like(grad7, dtype=np.int8)
+    assert np.flatnonzero(assign_roles(g7, grad7, z7, z7) == pusher).tolist() == [3]
+
+
 def test_first_matching_role_wins_and_bulk_equals_reference():
     g = genome([{"name": "end", "when": "x_g == xN - 1 or x_g == 0"},
                 {"name": "body", "when": "x_g >= 0"},
