@@ -68,12 +68,17 @@ def test_steering_to_an_object_needs_an_object(tmp_path):
     assert err.value.where == "locomotion.steer"
 
 
-def test_push_box_moves_the_box_towards_its_goal_zone():
-    cfg = load_experiment(ROOT / "experiments" / "push_box.toml", ["locomotion.duration=60"])
-    start = np.hypot(*np.subtract(cfg.objects.items[0]["pos"], cfg.objects.goals[0]["pos"]))
+def test_push_box_pushes_the_box_into_its_goal_zone():
+    cfg = load_experiment(ROOT / "experiments" / "push_box.toml")
+    zone = cfg.objects.goals[0]
+    start = np.hypot(*np.subtract(cfg.objects.items[0]["pos"], zone["pos"]))
+    # the bar: a zone 2 m away or more, a box twice as heavy as a robot (0.274 kg wheeled)
+    assert start - zone["radius"] >= 2.0 and cfg.objects.items[0]["mass"] >= 2 * 0.274
     m = run_trial(cfg, 0)
-    assert m["phenotype"] == "match" and m["t_travel_start_s"] is not None
-    assert m["object_goal_distance_m"] < start - 0.5  # pushed half a metre or more
+    assert m["phenotype"] == "match" and m["completed"] is True
+    assert m["t_travel_start_s"] is not None and m["t_object_in_goal_s"] is not None
+    assert m["t_object_in_goal_s"] > m["t_travel_start_s"]
+    assert m["object_goal_distance_m"] <= zone["radius"]  # the box's centre in the zone
     assert m["match_fraction_moving"] == 1.0 and m["links_lost"] == 0
 
 
