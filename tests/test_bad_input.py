@@ -126,7 +126,7 @@ CASES = [
      E + "stop: found 3 (int), expected a table", 2),
     ("unknown-preset", exp('preset = "creature"', 'preset = "snake"'), RUN,
      E + "genome.preset: found 'snake', expected a preset (binary_tree, chain, comb, creature, "
-     "footed_creature, ladder, moving_creature, ring, star) or a .toml path", 2),
+     "footed_creature, ladder, moving_creature, pushing_creature, ring, star) or a .toml path", 2),
     ("unknown-param", exp("xN = 5, yN = 3", "xN = 5, zN = 3"), RUN,
      E + "genome.params.zN: found an unknown parameter of {root}/experiments/genomes/"
      "creature.toml, expected one of ['xN', 'yN']", 2),
