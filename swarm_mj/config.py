@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from swarm_mj.errors import UserError, did_you_mean
+from swarm_mj.errors import UserError, check_known_keys, did_you_mean
 
 
 @dataclass(frozen=True)
@@ -322,10 +322,7 @@ def _check_obstacle(source: str, key: str, obstacle: Any) -> dict:
     allowed = {"box": {"kind", "pos", "size"}, "cylinder": {"kind", "pos", "radius"}}
     if kind not in allowed:
         raise UserError(source, f"{key}.kind", repr(kind), "'box' or 'cylinder'")
-    extra = set(obstacle) - allowed[kind]
-    if extra:
-        raise UserError(source, f"{key}.{sorted(extra)[0]}", "an unknown key",
-                        "one of " + ", ".join(sorted(allowed[kind])))
+    check_known_keys(source, key, obstacle, allowed[kind])
     pair = Key("pair", (), low=-1e6)
     out = {"kind": kind, "pos": _check_value(source, f"{key}.pos", obstacle.get("pos"), pair)}
     if len(out["pos"]) != 2:

@@ -44,3 +44,13 @@ def did_you_mean(word: str, choices) -> str:
     by_lower = {str(c).lower(): str(c) for c in choices}  # case does not count
     close = difflib.get_close_matches(str(word).lower(), list(by_lower), n=1)
     return f" (did you mean {by_lower[close[0]]!r}?)" if close else ""
+
+
+def check_known_keys(source: str, key: str, table: dict, allowed, expected: str = "") -> None:
+    """Refuse a key of ``table`` (the table at ``key``) that is not in ``allowed``: the
+    first unknown key in sorted order is named, and ``expected`` is said (default: "one of"
+    the allowed keys, sorted)."""
+    extra = set(table) - set(allowed)
+    if extra:
+        raise UserError(source, f"{key}.{sorted(extra)[0]}", "an unknown key",
+                        expected or "one of " + ", ".join(sorted(allowed)))

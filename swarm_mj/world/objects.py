@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from swarm_mj.errors import UserError
+from swarm_mj.errors import UserError, check_known_keys
 
 GRAVITY = 9.81
 #: The lowest object, m: its top must rise above the plane of the robots' IR sensors
@@ -59,10 +59,7 @@ def check_item(source: str, key: str, item: Any) -> dict:
     kind = item.get("kind")
     if kind not in _ITEM_KEYS:
         raise UserError(source, f"{key}.kind", repr(kind), "'box' or 'cylinder'")
-    extra = set(item) - _ITEM_KEYS[kind]
-    if extra:
-        raise UserError(source, f"{key}.{sorted(extra)[0]}", "an unknown key",
-                        "one of " + ", ".join(sorted(_ITEM_KEYS[kind])))
+    check_known_keys(source, key, item, _ITEM_KEYS[kind])
     out = {"kind": kind,
            "pos": _vec(source, f"{key}.pos", item.get("pos"), 2, -1e6, "a pair [x, y] in m"),
            "mass": _num(source, f"{key}.mass", item.get("mass", 0.5), 1e-3, "a mass in kg"),
@@ -88,9 +85,7 @@ def check_goal(source: str, key: str, goal: Any) -> dict:
     if not isinstance(goal, dict):
         raise UserError(source, key, f"{goal!r} ({type(goal).__name__})",
                         "a table {pos = [x, y], radius}")
-    extra = set(goal) - {"pos", "radius"}
-    if extra:
-        raise UserError(source, f"{key}.{sorted(extra)[0]}", "an unknown key", "pos, radius")
+    check_known_keys(source, key, goal, {"pos", "radius"}, "pos, radius")
     return {"pos": _vec(source, f"{key}.pos", goal.get("pos"), 2, -1e6, "a pair [x, y] in m"),
             "radius": _num(source, f"{key}.radius", goal.get("radius"), 0.01, "a radius in m")}
 

@@ -105,3 +105,22 @@ def test_a_robot_pushes_a_box_that_friction_stops(fidelity):
     for _ in range(10):
         world.step(np.zeros((1, 2)))
     assert abs(world.objects.poses(world.data)[0, 0] - x1) < 1e-3
+
+
+def test_unknown_keys_of_objects_goals_and_obstacles_are_named_with_what_is_allowed():
+    from swarm_mj.config import _check_obstacle
+
+    with pytest.raises(UserError) as err:
+        check_item("t.toml", "objects.items[0]", {"kind": "box", "pos": [0, 0], "colour": 1,
+                                                  "zz": 2, "size": [0.1, 0.1, 0.04]})
+    assert str(err.value) == ("t.toml: objects.items[0].colour: found an unknown key, expected "
+                              "one of friction, kind, mass, pos, size, yaw")
+    with pytest.raises(UserError) as err:
+        check_goal("t.toml", "objects.goals[0]", {"pos": [0, 0], "radius": 0.2, "r": 1})
+    assert str(err.value) == ("t.toml: objects.goals[0].r: found an unknown key, expected "
+                              "pos, radius")
+    with pytest.raises(UserError) as err:
+        _check_obstacle("t.toml", "world.obstacles[0]", {"kind": "cylinder", "pos": [0, 0],
+                                                         "radius": 0.1, "size": 1})
+    assert str(err.value) == ("t.toml: world.obstacles[0].size: found an unknown key, "
+                              "expected one of kind, pos, radius")
