@@ -139,6 +139,19 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "float", 0.0, low=0.0,
             doc="springs also act over pairs connected within this many s, while closer than D",
         ),
+        "contact_stop": Key(
+            "float", 0.0, low=0.0, high=0.05,
+            doc="springs do not push towards an IR reading closer than this, m (0 = off)",
+        ),
+        "home": Key(
+            "str", "flock", choices=("flock", "structure"),
+            doc="where searching robots head: the flock's centre, or the structure's",
+        ),
+        "recruit_order": Key(
+            "str", "id", choices=("id", "clearance"),
+            doc="whom a recruiter asks first: id = round-robin in id order, clearance = the "
+                "free neighbour farthest from it and from the structure robots it sees",
+        ),
     },
     "faults": {
         "kill_time": Key("float", 0.0, low=0.0, doc="scheduled deaths happen at this time, s"),

@@ -178,7 +178,7 @@ class Trial:
                              duplicate=m.duplicate)
         repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
         self.growth = Growth(self.genome, self.n, self.medium, seed_agent=SEED_ROBOT,
-                             repair_timeout=repair_steps)
+                             repair_timeout=repair_steps, recruit_order=mo.recruit_order)
         self.faults = Faults(cfg.faults, self.n, SEED_ROBOT, w.control_period, rngs["faults"])
         self.sensor_noise = SensorNoise(cfg.noise, rngs["noise"])
         self.tracker = Tracker(cfg.tracking, w.control_period, rngs["noise"])
@@ -192,6 +192,7 @@ class Trial:
             cutoff=m.cutoff, cutoff_band=mo.cutoff_band,
             structure_ignores_free=mo.structure_ignores_free,
             structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
+            contact_stop=mo.contact_stop,
             control_period=w.control_period,
             ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
             robot_radius=world.robot_radius,
@@ -308,7 +309,7 @@ class Trial:
         graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff,
                                 cache=self._triangulation)
         edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
-        g.step(graph)
+        g.step(graph, positions=poses[:, :2])
         links = g.links()
         if self.genome.roles:
             self.roles = assign_roles(self.genome, g.grad, g.in_state, g.out_state)
@@ -347,7 +348,7 @@ class Trial:
         sensing = Sensing(
             poses=poses, edges=springs, linked=linked_edges(springs, tied, self.n),
             in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
-            flags=self.flags, centre=self._centre(poses),
+            flags=self.flags, centre=self._centre(poses, inside),
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
@@ -392,9 +393,14 @@ class Trial:
         return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
                              zone=zone)
 
-    def _centre(self, poses: np.ndarray) -> np.ndarray:
-        """(2,) the flock centre the camera reports: mean of the robots in the arena."""
+    def _centre(self, poses: np.ndarray, inside: np.ndarray) -> np.ndarray:
+        """(2,) the centre the camera reports: mean of the robots in the arena, or with
+        ``motion.home = "structure"`` of the living robots in the structure (``inside``
+        (N,) bool)."""
         f = self.faults
+        if self.cfg.motion.home == "structure":
+            alive = inside & ~f.dead
+            return poses[alive, :2].mean(axis=0) if alive.any() else poses[:, :2].mean(axis=0)
         if f.remove_dead and f.dead.any():
             return poses[~f.dead, :2].mean(axis=0) if not f.dead.all() else np.zeros(2)
         return poses[:, :2].mean(axis=0)

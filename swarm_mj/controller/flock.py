@@ -83,6 +83,7 @@ class MotionParams:
     structure_ignores_free: bool = False  # robots in the structure feel no free robot's spring
     structure_repulsion_only: bool = False  # unlinked structure pairs: no pull beyond L_rep
     k_bend: float = 0.0  # bending stiffness of chains (controller/bending.py), 0 = off
+    contact_stop: float = 0.0  # springs do not push towards an IR reading below this, m
     leave_time: float = 3.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
@@ -257,6 +258,34 @@ def drift_towards(rel: np.ndarray, dist: np.ndarray, p: MotionParams) -> np.ndar
     return np.where((dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
 
 
+def without_contacts(vel: np.ndarray, ir: np.ndarray, p: MotionParams) -> np.ndarray:
+    """Spring commands (M, 2), robot frame, m/s, less what pushes into what the robot
+    touches (``motion.contact_stop``): the IR sensors whose reading (``ir`` (M, 8), m) is
+    below ``contact_stop`` are contacts, and the command becomes the nearest one with no
+    positive component along any contact's direction (the projection onto that cone: the
+    command itself, its projection onto one contact's edge, or zero). A robot squeezed
+    against a wall or another robot then stops pushing it, as a bumper would make it,
+    and keeps only the part of its command that slides along it."""
+    vel = np.asarray(vel, dtype=float)
+    dirs = np.stack([np.cos(p.ir_angles), np.sin(p.ir_angles)], axis=1)  # (8, 2)
+    hit = ir < p.contact_stop  # (M, 8)
+    if not hit.any():
+        return vel.copy()
+
+    def feasible(v):  # (M, 2) -> (M,): pushes into no contact (to rounding)
+        return ~np.any(hit & (v @ dirs.T > 1e-12), axis=1)
+
+    best = np.where(feasible(vel)[:, None], vel, 0.0)
+    gap = np.where(feasible(vel), 0.0, np.hypot(vel[:, 0], vel[:, 1]))  # distance to best
+    for k in range(len(dirs)):
+        comp = vel @ dirs[k]
+        face = vel - comp[:, None] * dirs[k]
+        ok = hit[:, k] & (comp > 0.0) & feasible(face) & (comp < gap)
+        best = np.where(ok[:, None], face, best)
+        gap = np.where(ok, comp, gap)
+    return best
+
+
 def behaviour(
     force: np.ndarray,
     driven: np.ndarray,
@@ -333,6 +362,8 @@ def behaviour(
 
     # springs (+ drift) -> velocity command, capped
     vel = p.gain * force if drift is None else p.gain * force + drift
+    if p.contact_stop > 0.0:
+        vel = without_contacts(vel, ir, p)
     speed = np.hypot(vel[:, 0], vel[:, 1])
     cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
     v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True)

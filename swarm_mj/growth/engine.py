@@ -128,6 +128,11 @@ class Growth:
         refuse_memory: steps a recruiter skips a neighbour that refused it; default ``retry``.
         repair_timeout: steps of silence after which a link is given up (self-repair,
             :mod:`.repair`); 0 = no repair (links last for ever).
+        recruit_order: whom a recruiter asks first: ``"id"`` (round-robin over its
+            neighbours in id order, the default) or ``"clearance"`` (by position: the
+            neighbour farthest from the recruiter and from every robot of the structure
+            among the recruiter's connections first; needs ``positions`` in
+            :meth:`step`, see :func:`clearance_order`).
 
     ``silent`` (N,) bool marks agents that neither send nor receive (dead robots, dead
     radios; set with :meth:`silence`): they take no part in any step.
@@ -136,8 +141,13 @@ class Growth:
     def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
                  vectorised: bool = True, retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
-                 repair_timeout: int = 0):
+                 repair_timeout: int = 0, recruit_order: str = "id"):
         n = int(n_agents)
+        if recruit_order not in RECRUIT_ORDERS:
+            raise ValueError(
+                f"recruit_order must be one of {RECRUIT_ORDERS}, got {recruit_order!r}")
+        self.recruit_order = recruit_order
+        self._positions: np.ndarray | None = None
         if n < 1:
             raise ValueError(f"n_agents must be >= 1, got {n_agents}")
         if not 0 <= seed_agent < n:
@@ -392,10 +402,18 @@ class Growth:
                          self.out_state.tobytes(), self._in_struct.tobytes()])
 
     # ------------------------------------------------------------------ stepping
-    def step(self, graph: Graph) -> StepReport:
-        """Advance every agent by one step on the connections ``graph``."""
+    def step(self, graph: Graph, positions: np.ndarray | None = None) -> StepReport:
+        """Advance every agent by one step on the connections ``graph``.
+
+        ``positions`` (N, 2) m: where the agents are; used only by ``recruit_order =
+        "clearance"``, where each recruiter reads the positions of its own connections
+        (relative to itself, as its range-and-bearing sensing gives them)."""
         if graph.n != self.n:
             raise ValueError(f"graph has {graph.n} agents, growth has {self.n}")
+        if self.recruit_order != "id":
+            if positions is None:
+                raise ValueError(f"recruit_order {self.recruit_order!r} needs positions")
+            self._positions = np.asarray(positions, dtype=float)[:, :2]
         now = self.step_count
         sent0, dropped0 = self.medium.messages_sent, self.medium.messages_dropped
         before = (self.grad.copy(), self.in_state.copy(), self.out_state.copy())
@@ -568,15 +586,23 @@ class Growth:
             self._recruit(i, now, me, v, nbrs)
 
     def _recruit(self, i: int, now: int, me: AgentLinks, v: AgentView, nbrs: np.ndarray):
-        """Ask one neighbour, round-robin, on the first open out-port (ports rotate)."""
+        """Ask one neighbour on the first open out-port (ports rotate): round-robin in id
+        order, or (``recruit_order = "clearance"``) the free-most one first."""
         n_ports = len(v.out_state)
+        ranked = None
+        if self.recruit_order == "clearance" and len(nbrs):
+            pos = self._positions
+            ranked = clearance_order(pos[nbrs] - pos[i], self._in_struct[nbrs], nbrs)
         for k in range(n_ports):
             p = (me.port_rr + k) % n_ports
             if v.out_state[p] != OPEN or v.out_count[p] >= self._cap_out[p]:
                 continue
-            last = me.rr_last.get(p, -1)
-            start = int(np.searchsorted(nbrs, last, side="right"))
-            order = np.concatenate([nbrs[start:], nbrs[:start]]) if start else nbrs
+            if ranked is not None:
+                order = ranked
+            else:
+                last = me.rr_last.get(p, -1)
+                start = int(np.searchsorted(nbrs, last, side="right"))
+                order = np.concatenate([nbrs[start:], nbrs[:start]]) if start else nbrs
             for cand in order:
                 cand = int(cand)
                 if me.refused_until.get(cand, -1) > now or me.linked_with(cand):
@@ -614,6 +640,34 @@ class Growth:
         for a, p in zip(*np.nonzero(g0 != self.grad), strict=True):
             self.events.append(f"grad {a} {gradient_name(names[p])} {g0[a, p]}->"
                                f"{self.grad[a, p]}")
+
+
+RECRUIT_ORDERS = ("id", "clearance")
+
+
+def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """A recruiter's neighbours, the one with the most room around it first.
+
+    Args:
+        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
+        in_structure: (K,) bool, which of them are in the structure (each announces it).
+        ids: (K,) their ids, ascending (ties keep this order).
+
+    Returns:
+        (K,) the ids: first the free neighbours by decreasing clearance (a neighbour's
+        distance to the nearest of the recruiter itself and the other robots of the
+        structure among the recruiter's neighbours), then those in the structure (which
+        seldom can accept), by decreasing clearance too. A growing tip thus asks first the
+        free robot beyond it, not one beside its parent; a leg's root, one away from the
+        body and the other legs.
+    """
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    members = np.flatnonzero(np.asarray(in_structure, dtype=bool))  # (S,)
+    anchors = np.concatenate([np.zeros((1, 2)), rel[members]])  # (1 + S, 2)
+    d = np.hypot(rel[:, None, 0] - anchors[None, :, 0], rel[:, None, 1] - anchors[None, :, 1])
+    d[members, 1 + np.arange(len(members))] = np.inf  # no anchor for itself
+    inside = np.asarray(in_structure, dtype=bool)
+    return np.asarray(ids)[np.lexsort((-d.min(axis=1), inside))]
 
 
 def _child_grad(parent_value: int) -> int:

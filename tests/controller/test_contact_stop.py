@@ -1,0 +1,49 @@
+"""``motion.contact_stop``: springs do not push a robot into what its IR sensors touch."""
+
+import numpy as np
+import pytest
+
+from swarm_mj.controller import FlockController
+from swarm_mj.controller.flock import without_contacts
+
+from tests.controller.test_flock import ANGLES, params, sensing
+
+
+def test_the_component_into_a_touching_sensor_is_removed_and_the_rest_kept():
+    p = params(contact_stop=0.015)
+    ir = np.full((3, 8), 0.05)
+    ir[0, 0] = 0.005  # sensor at +18 deg touches something
+    ir[2, 0] = 0.03  # seen, but not touching
+    vel = np.array([[0.1, 0.02], [0.1, 0.02], [0.1, 0.02]])
+    out = without_contacts(vel, ir, p)
+    n = np.array([np.cos(ANGLES[0]), np.sin(ANGLES[0])])
+    assert out[0] @ n == pytest.approx(0.0, abs=1e-12)  # no push towards the contact
+    assert out[0] == pytest.approx(vel[0] - (vel[0] @ n) * n)  # the tangential part stays
+    assert out[1] == pytest.approx(vel[1]) and out[2] == pytest.approx(vel[2])
+    away = without_contacts(np.array([[-0.1, 0.0]]), ir[:1], p)  # moving away: untouched
+    assert away == pytest.approx(np.array([[-0.1, 0.0]]))
+
+
+def test_a_robot_pushed_into_a_wall_stops_with_contact_stop_and_not_without():
+    # robot 0, facing +x, is pushed towards +x by robot 1's repulsion; its front sensors
+    # touch a wall
+    poses = [[0.0, 0.0, 0.0], [-0.2, 0.0, 0.0]]
+    ir = np.full((2, 8), 0.05)
+    ir[0, 0] = ir[0, 7] = 0.002
+    for stop, moving in ((0.0, True), (0.015, False)):
+        p = params(springs="delta", search="beta", contact_stop=stop)
+        wheels, _ = FlockController(p, 2).step(sensing(
+            poses, [[0, 1]], [False], [True, True], ir=ir, flags=np.array([True, True])))
+        assert (np.abs(wheels[0]).max() > 0.0) == moving
+
+
+def test_two_contacts_ahead_stop_the_robot_and_a_command_away_is_kept():
+    p = params(contact_stop=0.015)
+    ir = np.full((3, 8), 0.05)
+    ir[:, 0] = ir[:, 7] = 0.002  # both front sensors (+-18 deg) touch a wall
+    out = without_contacts(np.array([[0.1, 0.0], [-0.05, 0.1], [0.1, 0.1]]), ir, p)
+    assert out[0] == pytest.approx([0.0, 0.0])  # straight into the wall: nothing left
+    assert out[1] == pytest.approx([-0.05, 0.1])  # along and away from it: unchanged
+    # half into it: only the part along the +18 deg sensor's edge is left
+    n = np.array([np.cos(ANGLES[0]), np.sin(ANGLES[0])])
+    assert out[2] == pytest.approx(np.array([0.1, 0.1]) - (np.array([0.1, 0.1]) @ n) * n)

@@ -1,0 +1,66 @@
+"""Whom a recruiter asks first: id order (the default) or by clearance (``recruit_order``)."""
+
+import numpy as np
+import pytest
+
+from swarm_mj.growth import Growth, Medium, classify, complete_graph, load_genome
+from swarm_mj.growth.engine import clearance_order
+
+
+def test_clearance_puts_the_free_robot_beyond_a_tip_first():
+    # the recruiter at the origin; its parent (in the structure) behind it at -x
+    rel = np.array([[0.12, 0.0],    # 0: free, just ahead
+                    [-0.12, 0.0],   # 1: the parent
+                    [0.35, 0.02],   # 2: free, far ahead
+                    [-0.30, 0.10],  # 3: free, behind the parent
+                    [0.0, 0.30]])   # 4: in the structure, beside
+    inside = np.array([False, True, False, False, True])
+    order = clearance_order(rel, inside, np.array([10, 11, 12, 13, 14]))
+    # clearances: 0 -> 0.12, 2 -> 0.35, 3 -> 0.21 (to the parent); free robots first
+    assert order.tolist() == [12, 13, 10, 14, 11]
+
+
+def test_clearance_ties_keep_id_order_and_no_anchor_is_its_own():
+    rel = np.array([[0.2, 0.0], [-0.2, 0.0], [0.0, 0.2]])
+    assert clearance_order(rel, np.zeros(3, bool), np.array([3, 5, 9])).tolist() == [3, 5, 9]
+    # a lone structure neighbour is measured against the recruiter only, not itself
+    assert clearance_order(rel[:1], np.ones(1, bool), np.array([4])).tolist() == [4]
+
+
+def _grow(order, pos, xn=2, steps=60):
+    genome = load_genome("chain", {"xN": xn})
+    n = len(pos)
+    gr = Growth(genome, n, Medium(np.random.default_rng(0)), recruit_order=order)
+    graph = complete_graph(n)
+    for _ in range(steps):
+        gr.step(graph, positions=pos)
+        if gr.quiescent(graph):
+            break
+    assert classify(genome, gr.links(), gr.grad) == "match"
+    return gr.links()
+
+
+def test_seed_asks_the_far_robot_by_clearance_and_the_first_id_by_default():
+    pos = np.array([[0.0, 0.0], [0.11, 0.0], [0.30, 0.0], [0.0, 0.2]])
+    assert _grow("id", pos)[:, :2].tolist() == [[0, 1]]
+    assert _grow("clearance", pos)[:, :2].tolist() == [[0, 2]]
+
+
+def test_a_chain_grows_outward_by_clearance():
+    # agents on a line, ids shuffled; by clearance each tip takes the robot beyond it
+    xs = np.array([0.0, 0.45, 0.15, 0.90, 0.30, 0.60, 0.75])
+    pos = np.stack([xs, np.zeros_like(xs)], axis=1)
+    links = _grow("clearance", pos, xn=3)
+    # seed 0 asks 3 (0.90, the farthest); 3 then asks the one farthest from itself and
+    # from the seed: 1 (0.45, clearance 0.45) over 5 (0.60, 0.30) and 2 (0.15, 0.15)
+    assert links[:, :2].tolist() == [[0, 3], [3, 1]]
+    assert _grow("id", pos, xn=3)[:, :2].tolist() == [[0, 1], [1, 2]]
+
+
+def test_clearance_needs_positions_and_a_known_order():
+    genome = load_genome("chain", {"xN": 3})
+    gr = Growth(genome, 4, Medium(np.random.default_rng(0)), recruit_order="clearance")
+    with pytest.raises(ValueError, match="needs positions"):
+        gr.step(complete_graph(4))
+    with pytest.raises(ValueError, match="recruit_order"):
+        Growth(genome, 4, Medium(np.random.default_rng(0)), recruit_order="nearest")
