@@ -148,9 +148,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
             doc="where searching robots head: the flock's centre, or the structure's",
         ),
         "recruit_order": Key(
-            "str", "id", choices=("id", "clearance"),
+            "str", "id", choices=("id", "clearance", "outward"),
             doc="whom a recruiter asks first: id = round-robin in id order, clearance = the "
-                "free neighbour farthest from it and from the structure robots it sees",
+                "free neighbour farthest from it and from the structure robots it sees, "
+                "outward = the free neighbour furthest out along its growth direction",
         ),
     },
     "faults": {

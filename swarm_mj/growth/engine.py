@@ -589,15 +589,23 @@ class Growth:
         """Ask one neighbour on the first open out-port (ports rotate): round-robin in id
         order, or (``recruit_order = "clearance"``) the free-most one first."""
         n_ports = len(v.out_state)
-        ranked = None
-        if self.recruit_order == "clearance" and len(nbrs):
+        ranked = rel = None
+        if self.recruit_order != "id" and len(nbrs):
             pos = self._positions
-            ranked = clearance_order(pos[nbrs] - pos[i], self._in_struct[nbrs], nbrs)
+            rel = pos[nbrs] - pos[i]
+            if self.recruit_order == "clearance":
+                ranked = clearance_order(rel, self._in_struct[nbrs], nbrs)
         for k in range(n_ports):
             p = (me.port_rr + k) % n_ports
             if v.out_state[p] != OPEN or v.out_count[p] >= self._cap_out[p]:
                 continue
-            if ranked is not None:
+            if self.recruit_order == "outward" and rel is not None:
+                # the growth direction: from its parent on this port, if it sees it
+                par = [q for q, port, _ in me.in_links if port == p]
+                at = np.flatnonzero(nbrs == par[0]) if par else ()
+                order = outward_order(rel, self._in_struct[nbrs], nbrs,
+                                      rel[at[0]] if len(at) else None)
+            elif ranked is not None:
                 order = ranked
             else:
                 last = me.rr_last.get(p, -1)
@@ -642,7 +650,7 @@ class Growth:
                                f"{self.grad[a, p]}")
 
 
-RECRUIT_ORDERS = ("id", "clearance")
+RECRUIT_ORDERS = ("id", "clearance", "outward")
 
 
 def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) -> np.ndarray:
@@ -668,6 +676,43 @@ def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) 
     d[members, 1 + np.arange(len(members))] = np.inf  # no anchor for itself
     inside = np.asarray(in_structure, dtype=bool)
     return np.asarray(ids)[np.lexsort((-d.min(axis=1), inside))]
+
+
+def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
+                  parent: np.ndarray | None = None) -> np.ndarray:
+    """A recruiter's neighbours, the one furthest out along its growth direction first.
+
+    Args:
+        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
+        in_structure: (K,) bool, which of them are in the structure (each announces it).
+        ids: (K,) their ids, ascending (ties keep this order).
+        parent: (2,) m, where the recruiter's parent on the recruiting port is, relative
+            to it, or None (no parent on that port, or out of view).
+
+    Returns:
+        (K,) the ids: first the free neighbours by decreasing ``a - |b|``, where ``a`` and
+        ``b`` are a neighbour's offsets along and across the growth direction ``u``, then
+        those in the structure the same way. ``u`` points from the parent to the
+        recruiter (a chain tip grows straight on); without a parent, away from the robots
+        of the structure it sees (the sum of their unit directions: a leg's root grows
+        away from the body and its neighbours' legs). With neither, id order.
+    """
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    inside = np.asarray(in_structure, dtype=bool)
+    ids = np.asarray(ids)
+    if parent is not None and np.hypot(*parent) > 0.0:
+        u = -np.asarray(parent, dtype=float)
+    else:
+        dist = np.hypot(rel[inside, 0], rel[inside, 1])
+        far = dist > 0.0
+        u = -(rel[inside][far] / dist[far, None]).sum(axis=0) if far.any() else np.zeros(2)
+    norm = np.hypot(*u)
+    if norm < 1e-9:
+        return ids[np.argsort(inside, kind="stable")]
+    u = u / norm
+    along = rel @ u
+    across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+    return ids[np.lexsort((-(along - across), inside))]
 
 
 def _child_grad(parent_value: int) -> int:

@@ -64,3 +64,33 @@ def test_clearance_needs_positions_and_a_known_order():
         gr.step(complete_graph(4))
     with pytest.raises(ValueError, match="recruit_order"):
         Growth(genome, 4, Medium(np.random.default_rng(0)), recruit_order="nearest")
+
+
+def test_outward_prefers_the_robot_straight_ahead_of_the_parent_to_parent_line():
+    from swarm_mj.growth.engine import outward_order
+
+    rel = np.array([[0.12, 0.0],    # 0: free, just ahead
+                    [-0.12, 0.0],   # 1: the parent
+                    [0.35, 0.25],   # 2: free, far but off to the side
+                    [0.30, 0.02],   # 3: free, straight ahead
+                    [0.0, 0.30]])   # 4: free, beside
+    inside = np.array([False, True, False, False, False])
+    ids = np.arange(5)
+    # along - |across|: 0 -> 0.12, 2 -> 0.10, 3 -> 0.28, 4 -> -0.30
+    assert outward_order(rel, inside, ids, rel[1]).tolist() == [3, 0, 2, 4, 1]
+    # the parent drawn to the side instead: the robot beside (4) is now straight ahead
+    assert outward_order(rel, inside, ids, np.array([0.0, -0.12])).tolist()[0] == 4
+    # no parent: away from the structure robots in view (here the same one)
+    assert outward_order(rel, inside, ids).tolist() == [3, 0, 2, 4, 1]
+    # nothing to go by: id order, free robots first
+    assert outward_order(rel, np.zeros(5, bool), ids).tolist() == [0, 1, 2, 3, 4]
+
+
+def test_a_chain_grows_straight_on_by_outward_order_and_sideways_by_clearance():
+    # the seed (no parent, nothing in view: id order) takes 1; the tip 1 then grows on
+    # along seed -> 1 (+x): outward takes 3 (straight ahead), clearance 4 (the most room,
+    # beside the tip; here the seed already took the farthest, 3), id order 2
+    pos = np.array([[0.0, 0.0], [0.3, 0.0], [0.45, 0.2], [0.6, 0.02], [0.3, 0.35]])
+    assert _grow("outward", pos, xn=3)[:, :2].tolist() == [[0, 1], [1, 3]]
+    assert _grow("clearance", pos, xn=3)[:, :2].tolist() == [[0, 3], [3, 4]]
+    assert _grow("id", pos, xn=3)[:, :2].tolist() == [[0, 1], [1, 2]]
