@@ -144,8 +144,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
             doc="springs do not push towards an IR reading closer than this, m (0 = off)",
         ),
         "home": Key(
-            "str", "flock", choices=("flock", "structure"),
-            doc="where searching robots head: the flock's centre, or the structure's",
+            "str", "flock", choices=("flock", "structure", "recruiters"),
+            doc="where searching robots head: the flock's centre, the structure's, or the "
+                "recruiting robots' (the structure's once none recruits)",
         ),
         "recruit_order": Key(
             "str", "id", choices=("id", "clearance", "outward"),

@@ -348,7 +348,7 @@ class Trial:
         sensing = Sensing(
             poses=poses, edges=springs, linked=linked_edges(springs, tied, self.n),
             in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
-            flags=self.flags, centre=self._centre(poses, inside),
+            flags=self.flags, centre=self._centre(poses, inside, callers),
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
@@ -393,12 +393,16 @@ class Trial:
         return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
                              zone=zone)
 
-    def _centre(self, poses: np.ndarray, inside: np.ndarray) -> np.ndarray:
-        """(2,) the centre the camera reports: mean of the robots in the arena, or with
-        ``motion.home = "structure"`` of the living robots in the structure (``inside``
-        (N,) bool)."""
+    def _centre(self, poses: np.ndarray, inside: np.ndarray, callers: np.ndarray) -> np.ndarray:
+        """(2,) the centre the camera reports: mean of the robots in the arena; with
+        ``motion.home = "structure"``, of the living robots in the structure (``inside``
+        (N,) bool); with ``"recruiters"``, of the recruiting ones (``callers`` (N,) bool:
+        in the structure with an open output port), else of the structure."""
         f = self.faults
-        if self.cfg.motion.home == "structure":
+        home = self.cfg.motion.home
+        if home == "recruiters" and callers.any():
+            return poses[callers, :2].mean(axis=0)
+        if home != "flock":
             alive = inside & ~f.dead
             return poses[alive, :2].mean(axis=0) if alive.any() else poses[:, :2].mean(axis=0)
         if f.remove_dead and f.dead.any():
