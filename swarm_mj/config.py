@@ -139,6 +139,15 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "float", 0.0, low=0.0,
             doc="springs also act over pairs connected within this many s, while closer than D",
         ),
+        "recruit_cone": Key(
+            "float", 180.0, low=1.0, high=180.0,
+            doc="recruit_order = outward: ask only neighbours within this half-angle of the "
+                "growth direction, degrees (180 = no cone)",
+        ),
+        "recruit_patience": Key(
+            "float", 3.0, low=0.0,
+            doc="recruit_cone: after this long with nobody in the cone, ask anyone, s",
+        ),
         "contact_stop": Key(
             "float", 0.0, low=0.0, high=0.05,
             doc="springs do not push towards an IR reading closer than this, m (0 = off)",

@@ -178,7 +178,10 @@ class Trial:
                              duplicate=m.duplicate)
         repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
         self.growth = Growth(self.genome, self.n, self.medium, seed_agent=SEED_ROBOT,
-                             repair_timeout=repair_steps, recruit_order=mo.recruit_order)
+                             repair_timeout=repair_steps, recruit_order=mo.recruit_order,
+                             recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
+                             else np.pi,
+                             recruit_patience=int(round(mo.recruit_patience / w.control_period)))
         self.faults = Faults(cfg.faults, self.n, SEED_ROBOT, w.control_period, rngs["faults"])
         self.sensor_noise = SensorNoise(cfg.noise, rngs["noise"])
         self.tracker = Tracker(cfg.tracking, w.control_period, rngs["noise"])

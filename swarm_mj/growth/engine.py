@@ -132,7 +132,12 @@ class Growth:
             neighbours in id order, the default) or ``"clearance"`` (by position: the
             neighbour farthest from the recruiter and from every robot of the structure
             among the recruiter's connections first; needs ``positions`` in
-            :meth:`step`, see :func:`clearance_order`).
+            :meth:`step`, see :func:`clearance_order`), or ``"outward"`` (the neighbour
+            furthest out along the recruiter's growth direction first,
+            :func:`outward_order`).
+        recruit_cone: with ``"outward"``, a recruiter asks only neighbours within this
+            half-angle (rad) of its growth direction, until it has found none there for
+            ``recruit_patience`` steps in a row; then any. ``pi`` = no cone.
 
     ``silent`` (N,) bool marks agents that neither send nor receive (dead robots, dead
     radios; set with :meth:`silence`): they take no part in any step.
@@ -141,12 +146,16 @@ class Growth:
     def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
                  vectorised: bool = True, retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
-                 repair_timeout: int = 0, recruit_order: str = "id"):
+                 repair_timeout: int = 0, recruit_order: str = "id",
+                 recruit_cone: float = np.pi, recruit_patience: int = 0):
         n = int(n_agents)
         if recruit_order not in RECRUIT_ORDERS:
             raise ValueError(
                 f"recruit_order must be one of {RECRUIT_ORDERS}, got {recruit_order!r}")
         self.recruit_order = recruit_order
+        self.recruit_cone = float(recruit_cone)
+        self.recruit_patience = int(recruit_patience)
+        self._cone_wait = np.zeros(n, dtype=np.int32)  # steps each agent found its cone empty
         self._positions: np.ndarray | None = None
         if n < 1:
             raise ValueError(f"n_agents must be >= 1, got {n_agents}")
@@ -394,6 +403,9 @@ class Growth:
         agents = tuple((i, rec.as_tuple()) for i, rec in sorted(self._agents.items()))
         state = (self.step_count, agents, self.medium.state_tuple(),
                  self.medium.messages_sent, self.medium.messages_dropped)
+        if self.recruit_cone < np.pi:  # the cone's waits (absent otherwise: hashes kept)
+            state += (tuple(np.flatnonzero(self._cone_wait).tolist()),
+                      tuple(self._cone_wait[self._cone_wait > 0].tolist()))
         if self.repair is not None or self.silent.any():  # faults on: their state too
             rep = None if self.repair is None else self.repair.state_tuple()
             state += (tuple(np.flatnonzero(self.silent).tolist()), rep)
@@ -590,6 +602,7 @@ class Growth:
         order, or (``recruit_order = "clearance"``) the free-most one first."""
         n_ports = len(v.out_state)
         ranked = rel = None
+        coned = False  # an eligible neighbour was left out by the cone
         if self.recruit_order != "id" and len(nbrs):
             pos = self._positions
             rel = pos[nbrs] - pos[i]
@@ -603,8 +616,17 @@ class Growth:
                 # the growth direction: from its parent on this port, if it sees it
                 par = [q for q, port, _ in me.in_links if port == p]
                 at = np.flatnonzero(nbrs == par[0]) if par else ()
-                order = outward_order(rel, self._in_struct[nbrs], nbrs,
-                                      rel[at[0]] if len(at) else None)
+                back = rel[at[0]] if len(at) else None
+                order = outward_order(rel, self._in_struct[nbrs], nbrs, back)
+                if (self.recruit_cone < np.pi
+                        and self._cone_wait[i] < self.recruit_patience):
+                    u = growth_direction(rel, self._in_struct[nbrs], back)
+                    if u is not None:
+                        r = rel[np.searchsorted(nbrs, order)]
+                        inside = (r @ u) >= np.cos(self.recruit_cone) * np.hypot(
+                            r[:, 0], r[:, 1])
+                        coned = coned or not inside.all()
+                        order = order[inside]
             elif ranked is not None:
                 order = ranked
             else:
@@ -620,8 +642,11 @@ class Growth:
                 me.pending = Pending(RECRUITER, cand, p, rid, now, now)
                 me.rr_last[p] = cand
                 me.port_rr = (p + 1) % n_ports
+                self._cone_wait[i] = 0
                 self._send(now, REQUEST, i, cand, p, rid, v.grad[p])
                 return
+        if coned:
+            self._cone_wait[i] += 1
         # forget refusals that have expired (bounded memory)
         if me.refused_until:
             me.refused_until = {k: t for k, t in me.refused_until.items() if t > now}
@@ -678,6 +703,21 @@ def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) 
     return np.asarray(ids)[np.lexsort((-d.min(axis=1), inside))]
 
 
+def growth_direction(rel: np.ndarray, in_structure: np.ndarray,
+                     parent: np.ndarray | None = None) -> np.ndarray | None:
+    """(2,) unit growth direction of a recruiter (see :func:`outward_order`), or None."""
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    inside = np.asarray(in_structure, dtype=bool)
+    if parent is not None and np.hypot(*parent) > 0.0:
+        u = -np.asarray(parent, dtype=float)
+    else:
+        dist = np.hypot(rel[inside, 0], rel[inside, 1])
+        far = dist > 0.0
+        u = -(rel[inside][far] / dist[far, None]).sum(axis=0) if far.any() else np.zeros(2)
+    norm = np.hypot(*u)
+    return None if norm < 1e-9 else u / norm
+
+
 def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
                   parent: np.ndarray | None = None) -> np.ndarray:
     """A recruiter's neighbours, the one furthest out along its growth direction first.
@@ -700,16 +740,9 @@ def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
     rel = np.asarray(rel, dtype=float).reshape(-1, 2)
     inside = np.asarray(in_structure, dtype=bool)
     ids = np.asarray(ids)
-    if parent is not None and np.hypot(*parent) > 0.0:
-        u = -np.asarray(parent, dtype=float)
-    else:
-        dist = np.hypot(rel[inside, 0], rel[inside, 1])
-        far = dist > 0.0
-        u = -(rel[inside][far] / dist[far, None]).sum(axis=0) if far.any() else np.zeros(2)
-    norm = np.hypot(*u)
-    if norm < 1e-9:
+    u = growth_direction(rel, inside, parent)
+    if u is None:
         return ids[np.argsort(inside, kind="stable")]
-    u = u / norm
     along = rel @ u
     across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
     return ids[np.lexsort((-(along - across), inside))]
