@@ -175,7 +175,8 @@ CASES = [
      "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
      "cutoff_band, "
      "structure_ignores_free, structure_repulsion_only, k_bend, spring_range, "
-     "connection_memory, recruit_cone, recruit_patience, contact_stop, home, recruit_order (did you mean 'k_att'?)", 2),
+     "connection_memory, recruit_cone, recruit_patience, contact_stop, home, recruit_order "
+     "(did you mean 'k_att'?)", 2),
     ("set-bad-value", exp(), RUN + ["--set", "world.n_robots=many"],
      E + "world.n_robots: found 'many' (str), expected an integer", 2),
     ("set-through-value", exp(), RUN + ["--set", "world.n_robots.x=3"],

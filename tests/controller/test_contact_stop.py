@@ -5,7 +5,6 @@ import pytest
 
 from swarm_mj.controller import FlockController
 from swarm_mj.controller.flock import without_contacts
-
 from tests.controller.test_flock import ANGLES, params, sensing
 
 
