@@ -152,6 +152,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "float", 0.0, low=0.0, high=0.05,
             doc="springs do not push towards an IR reading closer than this, m (0 = off)",
         ),
+        "contact_stop_drift": Key(
+            "bool", True,
+            doc="contact_stop also holds back the drifts (call drift, ...); false = springs only",
+        ),
         "home": Key(
             "str", "flock", choices=("flock", "structure", "recruiters"),
             doc="where searching robots head: the flock's centre, the structure's, or the "

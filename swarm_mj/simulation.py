@@ -195,7 +195,7 @@ class Trial:
             cutoff=m.cutoff, cutoff_band=mo.cutoff_band,
             structure_ignores_free=mo.structure_ignores_free,
             structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
-            contact_stop=mo.contact_stop,
+            contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
             control_period=w.control_period,
             ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
             robot_radius=world.robot_radius,

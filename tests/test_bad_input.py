@@ -106,7 +106,8 @@ CASES = [
      "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
      "cutoff_band, "
      "structure_ignores_free, structure_repulsion_only, k_bend, spring_range, "
-     "connection_memory, recruit_cone, recruit_patience, contact_stop, home, recruit_order", 2),
+     "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
+     "recruit_order", 2),
     ("loss-out-of-range", exp("cutoff = 0.432", "cutoff = 0.432\nloss = 1.5"), RUN,
      E + "medium.loss: found 1.5, expected a number in [0.0, 0.99]", 2),
     ("kill-from-choice", exp(extra='[faults]\nkill_from = "everyone"\n'), RUN,
@@ -175,7 +176,8 @@ CASES = [
      "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
      "cutoff_band, "
      "structure_ignores_free, structure_repulsion_only, k_bend, spring_range, "
-     "connection_memory, recruit_cone, recruit_patience, contact_stop, home, recruit_order "
+     "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
+     "recruit_order "
      "(did you mean 'k_att'?)", 2),
     ("set-bad-value", exp(), RUN + ["--set", "world.n_robots=many"],
      E + "world.n_robots: found 'many' (str), expected an integer", 2),

@@ -84,6 +84,7 @@ class MotionParams:
     structure_repulsion_only: bool = False  # unlinked structure pairs: no pull beyond L_rep
     k_bend: float = 0.0  # bending stiffness of chains (controller/bending.py), 0 = off
     contact_stop: float = 0.0  # springs do not push towards an IR reading below this, m
+    contact_stop_drift: bool = True  # ... nor the drifts (call drift, make way, travel)
     leave_time: float = 3.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
@@ -363,7 +364,10 @@ def behaviour(
     # springs (+ drift) -> velocity command, capped
     vel = p.gain * force if drift is None else p.gain * force + drift
     if p.contact_stop > 0.0:
-        vel = without_contacts(vel, ir, p)
+        if p.contact_stop_drift or drift is None:
+            vel = without_contacts(vel, ir, p)
+        else:  # the springs only: a drift may still push through a contact
+            vel = without_contacts(p.gain * force, ir, p) + drift
     speed = np.hypot(vel[:, 0], vel[:, 1])
     cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
     v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True)

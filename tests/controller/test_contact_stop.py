@@ -46,3 +46,22 @@ def test_two_contacts_ahead_stop_the_robot_and_a_command_away_is_kept():
     # half into it: only the part along the +18 deg sensor's edge is left
     n = np.array([np.cos(ANGLES[0]), np.sin(ANGLES[0])])
     assert out[2] == pytest.approx(np.array([0.1, 0.1]) - (np.array([0.1, 0.1]) @ n) * n)
+
+
+def test_with_contact_stop_drift_off_a_call_drift_still_pushes_through_a_contact():
+    # robot 0 is free, flagged, touching robot 1 (in the structure, a recruiter) ahead;
+    # the call drift pulls it towards 1, the repulsion pushes it away
+    poses = [[0.0, 0.0, 0.0], [0.12, 0.0, 0.0]]
+    ir = np.full((2, 8), 0.05)
+    ir[0, 0] = ir[0, 7] = 0.005
+    forward = {}
+    for keep in (True, False):
+        p = params(springs="delta", search="beta", call_drift=0.1, contact_stop=0.015,
+                   contact_stop_drift=keep, k_rep=0.05)
+        s = sensing(poses, [[0, 1]], [False], [False, True], ir=ir,
+                    flags=np.array([True, True]))
+        s.calls = np.array([3, 0])
+        wheels, _ = FlockController(p, 2).step(s)
+        forward[keep] = wheels[0].mean()
+    assert forward[True] == pytest.approx(0.0, abs=1e-9)  # held at the contact
+    assert forward[False] > 0.0  # the drift pushes on

@@ -113,7 +113,9 @@ def test_alpha_follows_an_obstacle_then_waits_on_a_request():
      dict(springs="gamma", search="alpha", call_guidance=True, follow_timeout=1.0),
      dict(springs="delta", search="beta", cutoff=0.5, cutoff_band=0.1,
           structure_ignores_free=True, structure_repulsion_only=True, k_bend=0.6),
-     dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02)],
+     dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02),
+     dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02,
+          contact_stop_drift=False)],
 )
 def test_fast_path_equals_per_robot_reference_on_random_scenes(extra):
     rng = np.random.default_rng(3)
