@@ -87,9 +87,10 @@ def test_outward_prefers_the_robot_straight_ahead_of_the_parent_to_parent_line()
 
 
 def test_a_chain_grows_straight_on_by_outward_order_and_sideways_by_clearance():
-    # the seed (no parent, nothing in view: id order) takes 1; the tip 1 then grows on
-    # along seed -> 1 (+x): outward takes 3 (straight ahead), clearance 4 (the most room,
-    # beside the tip; here the seed already took the farthest, 3), id order 2
+    # outward: the seed (no parent, no structure in view: id order) takes 1, and the tip
+    # 1 grows on along seed -> 1 (+x) to 3, straight ahead, not 2 or 4 off to the side.
+    # clearance: the seed takes the farthest, 3, then 3 the one with the most room, 4.
+    # id order: 1, then 2.
     pos = np.array([[0.0, 0.0], [0.3, 0.0], [0.45, 0.2], [0.6, 0.02], [0.3, 0.35]])
     assert _grow("outward", pos, xn=3)[:, :2].tolist() == [[0, 1], [1, 3]]
     assert _grow("clearance", pos, xn=3)[:, :2].tolist() == [[0, 3], [3, 4]]
