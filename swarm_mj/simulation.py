@@ -178,7 +178,10 @@ class Trial:
                              duplicate=m.duplicate)
         repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
         self.growth = Growth(self.genome, self.n, self.medium, seed_agent=SEED_ROBOT,
-                             repair_timeout=repair_steps)
+                             repair_timeout=repair_steps, recruit_order=mo.recruit_order,
+                             recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
+                             else np.pi,
+                             recruit_patience=int(round(mo.recruit_patience / w.control_period)))
         self.faults = Faults(cfg.faults, self.n, SEED_ROBOT, w.control_period, rngs["faults"])
         self.sensor_noise = SensorNoise(cfg.noise, rngs["noise"])
         self.tracker = Tracker(cfg.tracking, w.control_period, rngs["noise"])
@@ -192,6 +195,7 @@ class Trial:
             cutoff=m.cutoff, cutoff_band=mo.cutoff_band,
             structure_ignores_free=mo.structure_ignores_free,
             structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
+            contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
             control_period=w.control_period,
             ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
             robot_radius=world.robot_radius,
@@ -308,7 +312,7 @@ class Trial:
         graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff,
                                 cache=self._triangulation)
         edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
-        g.step(graph)
+        g.step(graph, positions=poses[:, :2])
         links = g.links()
         if self.genome.roles:
             self.roles = assign_roles(self.genome, g.grad, g.in_state, g.out_state)
@@ -347,7 +351,7 @@ class Trial:
         sensing = Sensing(
             poses=poses, edges=springs, linked=linked_edges(springs, tied, self.n),
             in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
-            flags=self.flags, centre=self._centre(poses),
+            flags=self.flags, centre=self._centre(poses, inside, callers),
             calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
             else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 else None,
@@ -392,9 +396,18 @@ class Trial:
         return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
                              zone=zone)
 
-    def _centre(self, poses: np.ndarray) -> np.ndarray:
-        """(2,) the flock centre the camera reports: mean of the robots in the arena."""
+    def _centre(self, poses: np.ndarray, inside: np.ndarray, callers: np.ndarray) -> np.ndarray:
+        """(2,) the centre the camera reports: mean of the robots in the arena; with
+        ``motion.home = "structure"``, of the living robots in the structure (``inside``
+        (N,) bool); with ``"recruiters"``, of the recruiting ones (``callers`` (N,) bool:
+        in the structure with an open output port), else of the structure."""
         f = self.faults
+        home = self.cfg.motion.home
+        if home == "recruiters" and callers.any():
+            return poses[callers, :2].mean(axis=0)
+        if home != "flock":
+            alive = inside & ~f.dead
+            return poses[alive, :2].mean(axis=0) if alive.any() else poses[:, :2].mean(axis=0)
         if f.remove_dead and f.dead.any():
             return poses[~f.dead, :2].mean(axis=0) if not f.dead.all() else np.zeros(2)
         return poses[:, :2].mean(axis=0)

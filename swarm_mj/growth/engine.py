@@ -128,6 +128,16 @@ class Growth:
         refuse_memory: steps a recruiter skips a neighbour that refused it; default ``retry``.
         repair_timeout: steps of silence after which a link is given up (self-repair,
             :mod:`.repair`); 0 = no repair (links last for ever).
+        recruit_order: whom a recruiter asks first: ``"id"`` (round-robin over its
+            neighbours in id order, the default) or ``"clearance"`` (by position: the
+            neighbour farthest from the recruiter and from every robot of the structure
+            among the recruiter's connections first; needs ``positions`` in
+            :meth:`step`, see :func:`clearance_order`), or ``"outward"`` (the neighbour
+            furthest out along the recruiter's growth direction first,
+            :func:`outward_order`).
+        recruit_cone: with ``"outward"``, a recruiter asks only neighbours within this
+            half-angle (rad) of its growth direction, until it has found none there for
+            ``recruit_patience`` steps in a row; then any. ``pi`` = no cone.
 
     ``silent`` (N,) bool marks agents that neither send nor receive (dead robots, dead
     radios; set with :meth:`silence`): they take no part in any step.
@@ -136,8 +146,17 @@ class Growth:
     def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
                  vectorised: bool = True, retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
-                 repair_timeout: int = 0):
+                 repair_timeout: int = 0, recruit_order: str = "id",
+                 recruit_cone: float = np.pi, recruit_patience: int = 0):
         n = int(n_agents)
+        if recruit_order not in RECRUIT_ORDERS:
+            raise ValueError(
+                f"recruit_order must be one of {RECRUIT_ORDERS}, got {recruit_order!r}")
+        self.recruit_order = recruit_order
+        self.recruit_cone = float(recruit_cone)
+        self.recruit_patience = int(recruit_patience)
+        self._cone_wait = np.zeros(n, dtype=np.int32)  # steps each agent found its cone empty
+        self._positions: np.ndarray | None = None
         if n < 1:
             raise ValueError(f"n_agents must be >= 1, got {n_agents}")
         if not 0 <= seed_agent < n:
@@ -384,6 +403,9 @@ class Growth:
         agents = tuple((i, rec.as_tuple()) for i, rec in sorted(self._agents.items()))
         state = (self.step_count, agents, self.medium.state_tuple(),
                  self.medium.messages_sent, self.medium.messages_dropped)
+        if self.recruit_cone < np.pi:  # the cone's waits (absent otherwise: hashes kept)
+            state += (tuple(np.flatnonzero(self._cone_wait).tolist()),
+                      tuple(self._cone_wait[self._cone_wait > 0].tolist()))
         if self.repair is not None or self.silent.any():  # faults on: their state too
             rep = None if self.repair is None else self.repair.state_tuple()
             state += (tuple(np.flatnonzero(self.silent).tolist()), rep)
@@ -392,10 +414,18 @@ class Growth:
                          self.out_state.tobytes(), self._in_struct.tobytes()])
 
     # ------------------------------------------------------------------ stepping
-    def step(self, graph: Graph) -> StepReport:
-        """Advance every agent by one step on the connections ``graph``."""
+    def step(self, graph: Graph, positions: np.ndarray | None = None) -> StepReport:
+        """Advance every agent by one step on the connections ``graph``.
+
+        ``positions`` (N, 2) m: where the agents are; used only by ``recruit_order =
+        "clearance"``, where each recruiter reads the positions of its own connections
+        (relative to itself, as its range-and-bearing sensing gives them)."""
         if graph.n != self.n:
             raise ValueError(f"graph has {graph.n} agents, growth has {self.n}")
+        if self.recruit_order != "id":
+            if positions is None:
+                raise ValueError(f"recruit_order {self.recruit_order!r} needs positions")
+            self._positions = np.asarray(positions, dtype=float)[:, :2]
         now = self.step_count
         sent0, dropped0 = self.medium.messages_sent, self.medium.messages_dropped
         before = (self.grad.copy(), self.in_state.copy(), self.out_state.copy())
@@ -568,15 +598,41 @@ class Growth:
             self._recruit(i, now, me, v, nbrs)
 
     def _recruit(self, i: int, now: int, me: AgentLinks, v: AgentView, nbrs: np.ndarray):
-        """Ask one neighbour, round-robin, on the first open out-port (ports rotate)."""
+        """Ask one neighbour on the first open out-port (ports rotate): round-robin in id
+        order, or (``recruit_order = "clearance"``) the free-most one first."""
         n_ports = len(v.out_state)
+        ranked = rel = None
+        coned = False  # an eligible neighbour was left out by the cone
+        if self.recruit_order != "id" and len(nbrs):
+            pos = self._positions
+            rel = pos[nbrs] - pos[i]
+            if self.recruit_order == "clearance":
+                ranked = clearance_order(rel, self._in_struct[nbrs], nbrs)
         for k in range(n_ports):
             p = (me.port_rr + k) % n_ports
             if v.out_state[p] != OPEN or v.out_count[p] >= self._cap_out[p]:
                 continue
-            last = me.rr_last.get(p, -1)
-            start = int(np.searchsorted(nbrs, last, side="right"))
-            order = np.concatenate([nbrs[start:], nbrs[:start]]) if start else nbrs
+            if self.recruit_order == "outward" and rel is not None:
+                # the growth direction: from its parent on this port, if it sees it
+                par = [q for q, port, _ in me.in_links if port == p]
+                at = np.flatnonzero(nbrs == par[0]) if par else ()
+                back = rel[at[0]] if len(at) else None
+                order = outward_order(rel, self._in_struct[nbrs], nbrs, back)
+                if (self.recruit_cone < np.pi
+                        and self._cone_wait[i] < self.recruit_patience):
+                    u = growth_direction(rel, self._in_struct[nbrs], back)
+                    if u is not None:
+                        r = rel[np.searchsorted(nbrs, order)]
+                        inside = (r @ u) >= np.cos(self.recruit_cone) * np.hypot(
+                            r[:, 0], r[:, 1])
+                        coned = coned or not inside.all()
+                        order = order[inside]
+            elif ranked is not None:
+                order = ranked
+            else:
+                last = me.rr_last.get(p, -1)
+                start = int(np.searchsorted(nbrs, last, side="right"))
+                order = np.concatenate([nbrs[start:], nbrs[:start]]) if start else nbrs
             for cand in order:
                 cand = int(cand)
                 if me.refused_until.get(cand, -1) > now or me.linked_with(cand):
@@ -586,8 +642,11 @@ class Growth:
                 me.pending = Pending(RECRUITER, cand, p, rid, now, now)
                 me.rr_last[p] = cand
                 me.port_rr = (p + 1) % n_ports
+                self._cone_wait[i] = 0
                 self._send(now, REQUEST, i, cand, p, rid, v.grad[p])
                 return
+        if coned:
+            self._cone_wait[i] += 1
         # forget refusals that have expired (bounded memory)
         if me.refused_until:
             me.refused_until = {k: t for k, t in me.refused_until.items() if t > now}
@@ -614,6 +673,79 @@ class Growth:
         for a, p in zip(*np.nonzero(g0 != self.grad), strict=True):
             self.events.append(f"grad {a} {gradient_name(names[p])} {g0[a, p]}->"
                                f"{self.grad[a, p]}")
+
+
+RECRUIT_ORDERS = ("id", "clearance", "outward")
+
+
+def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """A recruiter's neighbours, the one with the most room around it first.
+
+    Args:
+        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
+        in_structure: (K,) bool, which of them are in the structure (each announces it).
+        ids: (K,) their ids, ascending (ties keep this order).
+
+    Returns:
+        (K,) the ids: first the free neighbours by decreasing clearance (a neighbour's
+        distance to the nearest of the recruiter itself and the other robots of the
+        structure among the recruiter's neighbours), then those in the structure (which
+        seldom can accept), by decreasing clearance too. A growing tip thus asks first the
+        free robot beyond it, not one beside its parent; a leg's root, one away from the
+        body and the other legs.
+    """
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    members = np.flatnonzero(np.asarray(in_structure, dtype=bool))  # (S,)
+    anchors = np.concatenate([np.zeros((1, 2)), rel[members]])  # (1 + S, 2)
+    d = np.hypot(rel[:, None, 0] - anchors[None, :, 0], rel[:, None, 1] - anchors[None, :, 1])
+    d[members, 1 + np.arange(len(members))] = np.inf  # no anchor for itself
+    inside = np.asarray(in_structure, dtype=bool)
+    return np.asarray(ids)[np.lexsort((-d.min(axis=1), inside))]
+
+
+def growth_direction(rel: np.ndarray, in_structure: np.ndarray,
+                     parent: np.ndarray | None = None) -> np.ndarray | None:
+    """(2,) unit growth direction of a recruiter (see :func:`outward_order`), or None."""
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    inside = np.asarray(in_structure, dtype=bool)
+    if parent is not None and np.hypot(*parent) > 0.0:
+        u = -np.asarray(parent, dtype=float)
+    else:
+        dist = np.hypot(rel[inside, 0], rel[inside, 1])
+        far = dist > 0.0
+        u = -(rel[inside][far] / dist[far, None]).sum(axis=0) if far.any() else np.zeros(2)
+    norm = np.hypot(*u)
+    return None if norm < 1e-9 else u / norm
+
+
+def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
+                  parent: np.ndarray | None = None) -> np.ndarray:
+    """A recruiter's neighbours, the one furthest out along its growth direction first.
+
+    Args:
+        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
+        in_structure: (K,) bool, which of them are in the structure (each announces it).
+        ids: (K,) their ids, ascending (ties keep this order).
+        parent: (2,) m, where the recruiter's parent on the recruiting port is, relative
+            to it, or None (no parent on that port, or out of view).
+
+    Returns:
+        (K,) the ids: first the free neighbours by decreasing ``a - |b|``, where ``a`` and
+        ``b`` are a neighbour's offsets along and across the growth direction ``u``, then
+        those in the structure the same way. ``u`` points from the parent to the
+        recruiter (a chain tip grows straight on); without a parent, away from the robots
+        of the structure it sees (the sum of their unit directions: a leg's root grows
+        away from the body and its neighbours' legs). With neither, id order.
+    """
+    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
+    inside = np.asarray(in_structure, dtype=bool)
+    ids = np.asarray(ids)
+    u = growth_direction(rel, inside, parent)
+    if u is None:
+        return ids[np.argsort(inside, kind="stable")]
+    along = rel @ u
+    across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+    return ids[np.lexsort((-(along - across), inside))]
 
 
 def _child_grad(parent_value: int) -> int:
