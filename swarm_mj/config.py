@@ -17,7 +17,8 @@ metres, times in seconds, angles in radians.
     [noise]       ir_sigma, ir_dropout, wheel_sigma, wheel_slip
     [tracking]    position_sigma, yaw_sigma, rate
     [objects]     items (movable boxes and cylinders), goals (goal zones)
-    [locomotion]  goal, leader, start, speed, duration, travel, min_match, arrive_radius
+    [locomotion]  goal, leader, start, speed, duration, travel, min_match, steer, arrive_radius,
+                  carry, carry_turn
     [stop]        max_time, speed_threshold, hold_time
 
 See ``docs/experiments.md`` for every key with its meaning and default.
@@ -202,6 +203,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
                          "(they sense its position as they sense the goal)"),
         "arrive_radius": Key("float", 0.0, low=0.0,
                              doc="a leader closer than this to the goal senses no heading, m"),
+        "carry": Key("float", 0.0, low=0.0, high=10.0,
+                     doc="steer object: a pushing leader closer than this to the object's "
+                         "centre keeps pushing on any side of it and heads straight from the "
+                         "object to the goal, m (0 = off)"),
+        "carry_turn": Key("float", 0.0, low=0.0, high=90.0,
+                          doc="steer object: a carrying leader's heading turns from the "
+                              "object-to-goal direction towards its aim beyond the object by "
+                              "at most this, degrees"),
     },
     "stop": {
         "max_time": Key("float", 600.0, low=0.0, doc="time limit, simulated s"),

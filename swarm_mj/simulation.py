@@ -593,7 +593,8 @@ def _make_locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float)
     items = cfg.objects.items
     return Locomotion(LocomotionParams(
         np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
-        lo.arrive_radius, steer=lo.steer,
+        lo.arrive_radius, steer=lo.steer, carry=lo.carry,
+        carry_turn=float(np.radians(lo.carry_turn)),
         object_radius=footprint_radius(items[0]) if items else 0.0,
         contact=footprint_radius(items[0]) + robot_radius + 0.02 if items else 0.0), n)
 

@@ -46,6 +46,8 @@ class LocomotionParams:
     standoff: float = 0.15  # m, how far behind the object a leader lines up
     lookahead: float = 0.3  # m, beyond the object, where an aligned leader aims
     contact: float = 0.0  # m, a leader this close to the object's centre touches it
+    carry: float = 0.0  # m, a pushing leader this close to the object carries it (0 = off)
+    carry_turn: float = 0.0  # rad, a carrying leader's heading turns at most this from u
 
 
 def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: LocomotionParams,
@@ -60,7 +62,12 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     aims at the point ``lookahead`` beyond the object on the line to the goal (so that a
     sideways drift of the object is corrected); another leader on the far side backs off
     to the point ``standoff`` behind the object; a leader on the goal's side goes round the
-    object on its own side. Returns ``(bearings (M,), pushing (M,))``."""
+    object on its own side. With ``carry`` > 0, a pushing leader closer than ``carry`` to
+    the object's centre *carries* it: it keeps its push state on whatever side of the
+    object it is, and heads straight along u (the object, held in the structure's fold,
+    then travels straight to the goal instead of being turned off the line by an aim
+    beside it), or turned from u towards that aim by at most ``carry_turn`` rad.
+    Returns ``(bearings (M,), pushing (M,))``."""
     d = goal - obj
     u = d / max(float(np.hypot(*d)), 1e-9)
     perp = np.array([-u[1], u[0]])
@@ -72,13 +79,19 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     touching = np.hypot(rel[:, 0], rel[:, 1]) < p.contact
     aligned = (along < 0.0) & (cone < np.where(was, PUSH_CONE_OUT, PUSH_CONE))
     aligned |= was & touching & (along < 0.5 * r)
+    near = np.hypot(rel[:, 0], rel[:, 1]) < p.carry
+    aligned |= was & near
+    carried = aligned & near
     behind = obj - u * (r + p.standoff)
     side = np.where(lat >= 0.0, 1.0, -1.0)[:, None]
     around = obj + side * perp * (r + p.standoff) - u * r
     target = np.where(aligned[:, None], obj + u * p.lookahead,
                       np.where((along < 0.0)[:, None], behind, around))
     t = target - pos
-    return np.arctan2(t[:, 1], t[:, 0]), aligned
+    bearing = np.arctan2(t[:, 1], t[:, 0])
+    ua = np.arctan2(u[1], u[0])
+    turn = np.clip(np.angle(np.exp(1j * (bearing - ua))), -p.carry_turn, p.carry_turn)
+    return np.where(carried, ua + turn, bearing), aligned
 
 
 def relay_agent(is_leader: bool, bearing: float, nbr_hop: np.ndarray,

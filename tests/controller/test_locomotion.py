@@ -1,5 +1,6 @@
 """Locomotion: the heading relay (fast path = per-robot reference, one hop per tick, over
-linked connections only), travel velocities in the motion controller, and locality."""
+linked connections only), travel velocities in the motion controller, the push steering
+(carrying an object), and locality."""
 
 import numpy as np
 
@@ -10,6 +11,7 @@ from swarm_mj.controller.locomotion import (
     HeadingRelay,
     Locomotion,
     LocomotionParams,
+    push_bearing,
     relay_agent,
 )
 from tests.controller.test_flock import params, sensing
@@ -121,3 +123,65 @@ def test_travel_decisions_ignore_robots_outside_the_linked_connections():
         s.centre, s.travel = np.array([0.5, 0.5]), travel
         out.append((travel[:3].copy(), FlockController(p, n).step(s)[0][:3]))
     assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+
+
+def push_params(carry):
+    return LocomotionParams(np.array([3.0, 0.0]), leader=1, speed=0.05, steer="object",
+                            object_radius=0.14, contact=0.21, carry=carry)
+
+
+def test_a_leader_carrying_the_object_beside_it_heads_straight_from_the_object_to_the_goal():
+    """With ``carry``, a pushing leader whose object sits beside it in the fold (not on its
+    line to the goal) keeps pushing and heads along the object-to-goal direction; without,
+    it stops pushing and backs off behind the object, turning the structure sideways."""
+    obj, goal = np.array([1.0, 0.5]), np.array([3.0, 0.0])
+    u = (goal - obj) / np.hypot(*(goal - obj))
+    perp = np.array([-u[1], u[0]])
+    pos = np.array([obj - 0.05 * u - 0.3 * perp,     # beside the object, pushing
+                    obj - 0.3 * u - 0.1 * perp,      # behind it, pushing, near
+                    obj - 1.0 * u - 0.2 * perp,      # far behind it, pushing
+                    obj - 0.05 * u - 0.3 * perp])    # beside it, not pushing
+    was = np.array([True, True, True, False])
+    off, push_off = push_bearing(pos, obj, goal, push_params(0.0), was)
+    on, push_on = push_bearing(pos, obj, goal, push_params(0.45), was)
+    straight = np.arctan2(u[1], u[0])
+    assert not push_off[0] and abs(off[0] - straight) > np.radians(45)
+    assert push_on.tolist() == [True, True, True, False]
+    assert np.allclose(on[:2], straight)
+    # farther than carry, and not pushing: the steering without carry
+    assert on[2] == off[2] and on[3] == off[3] and not np.isclose(on[2], straight)
+    # carry_turn: turned from u towards the aim beyond the object, by at most that much
+    turned = LocomotionParams(**{**push_params(0.45).__dict__, "carry_turn": np.radians(10)})
+    t, _ = push_bearing(pos, obj, goal, turned, was)
+    assert np.isclose(t[0], straight + np.radians(10))  # the aim is 41 degrees to its left
+    assert straight < t[1] < straight + np.radians(10) and t[1] == off[1]  # aim within 10
+    # each leader decides from its own position and state: rows are independent
+    for i in range(len(pos)):
+        b, a = push_bearing(pos[i:i + 1], obj, goal, push_params(0.45), was[i:i + 1])
+        assert b[0] == on[i] and a[0] == push_on[i]
+
+
+def test_push_steering_ignores_robots_outside_the_linked_connections():
+    """Locality with ``steer = "object"`` and ``carry``: moving robots that are not
+    linked-connected to the pusher's group changes neither its headings nor its travel."""
+    rng = np.random.default_rng(5)
+    n = 8
+    poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    poses[0, :2] = [0.85, 0.2]  # the pusher, beside the object
+    obj = np.array([[1.0, 0.45, 0.0]])
+    edges = np.array([[0, 1], [1, 2], [3, 4], [5, 6]])
+    inside = np.array([True] * 5 + [False] * 3)
+    roles = np.array([1, 0, 0, 1, 0, 0, 0, 0])
+    out = []
+    for moved in (False, True):
+        q = poses.copy()
+        if moved:
+            q[3:, :2] += rng.uniform(-3, 3, (n - 3, 2))
+        loco = Locomotion(push_params(0.45), n)
+        loco.active = True
+        loco.pushing[0] = True
+        for _ in range(3):
+            travel = loco.step(q, roles, inside, edges, obj)
+        out.append((travel[:3].copy(), loco.pushing[:3].copy()))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+    assert out[0][1][0]  # the pusher carries the object
