@@ -43,6 +43,12 @@ from swarm_mj.growth.ports import (
     UNDEFINED,
     gradient_name,
 )
+from swarm_mj.growth.recruit_order import (
+    RECRUIT_ORDERS,
+    clearance_order,
+    growth_direction,
+    outward_order,
+)
 from swarm_mj.growth.repair import BEAT, IN, RELEASE, Repair
 
 REQUEST, ACCEPT, REFUSE, CONFIRM, ABORT, GRAD = (
@@ -132,9 +138,9 @@ class Growth:
             neighbours in id order, the default) or ``"clearance"`` (by position: the
             neighbour farthest from the recruiter and from every robot of the structure
             among the recruiter's connections first; needs ``positions`` in
-            :meth:`step`, see :func:`clearance_order`), or ``"outward"`` (the neighbour
-            furthest out along the recruiter's growth direction first,
-            :func:`outward_order`).
+            :meth:`step`, see :func:`~swarm_mj.growth.recruit_order.clearance_order`), or
+            ``"outward"`` (the neighbour furthest out along the recruiter's growth direction
+            first, :func:`~swarm_mj.growth.recruit_order.outward_order`).
         recruit_cone: with ``"outward"``, a recruiter asks only neighbours within this
             half-angle (rad) of its growth direction, until it has found none there for
             ``recruit_patience`` steps in a row; then any. ``pi`` = no cone.
@@ -673,79 +679,6 @@ class Growth:
         for a, p in zip(*np.nonzero(g0 != self.grad), strict=True):
             self.events.append(f"grad {a} {gradient_name(names[p])} {g0[a, p]}->"
                                f"{self.grad[a, p]}")
-
-
-RECRUIT_ORDERS = ("id", "clearance", "outward")
-
-
-def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) -> np.ndarray:
-    """A recruiter's neighbours, the one with the most room around it first.
-
-    Args:
-        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
-        in_structure: (K,) bool, which of them are in the structure (each announces it).
-        ids: (K,) their ids, ascending (ties keep this order).
-
-    Returns:
-        (K,) the ids: first the free neighbours by decreasing clearance (a neighbour's
-        distance to the nearest of the recruiter itself and the other robots of the
-        structure among the recruiter's neighbours), then those in the structure (which
-        seldom can accept), by decreasing clearance too. A growing tip thus asks first the
-        free robot beyond it, not one beside its parent; a leg's root, one away from the
-        body and the other legs.
-    """
-    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
-    members = np.flatnonzero(np.asarray(in_structure, dtype=bool))  # (S,)
-    anchors = np.concatenate([np.zeros((1, 2)), rel[members]])  # (1 + S, 2)
-    d = np.hypot(rel[:, None, 0] - anchors[None, :, 0], rel[:, None, 1] - anchors[None, :, 1])
-    d[members, 1 + np.arange(len(members))] = np.inf  # no anchor for itself
-    inside = np.asarray(in_structure, dtype=bool)
-    return np.asarray(ids)[np.lexsort((-d.min(axis=1), inside))]
-
-
-def growth_direction(rel: np.ndarray, in_structure: np.ndarray,
-                     parent: np.ndarray | None = None) -> np.ndarray | None:
-    """(2,) unit growth direction of a recruiter (see :func:`outward_order`), or None."""
-    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
-    inside = np.asarray(in_structure, dtype=bool)
-    if parent is not None and np.hypot(*parent) > 0.0:
-        u = -np.asarray(parent, dtype=float)
-    else:
-        dist = np.hypot(rel[inside, 0], rel[inside, 1])
-        far = dist > 0.0
-        u = -(rel[inside][far] / dist[far, None]).sum(axis=0) if far.any() else np.zeros(2)
-    norm = np.hypot(*u)
-    return None if norm < 1e-9 else u / norm
-
-
-def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
-                  parent: np.ndarray | None = None) -> np.ndarray:
-    """A recruiter's neighbours, the one furthest out along its growth direction first.
-
-    Args:
-        rel: (K, 2) m, the neighbours' positions relative to the recruiter (its own view).
-        in_structure: (K,) bool, which of them are in the structure (each announces it).
-        ids: (K,) their ids, ascending (ties keep this order).
-        parent: (2,) m, where the recruiter's parent on the recruiting port is, relative
-            to it, or None (no parent on that port, or out of view).
-
-    Returns:
-        (K,) the ids: first the free neighbours by decreasing ``a - |b|``, where ``a`` and
-        ``b`` are a neighbour's offsets along and across the growth direction ``u``, then
-        those in the structure the same way. ``u`` points from the parent to the
-        recruiter (a chain tip grows straight on); without a parent, away from the robots
-        of the structure it sees (the sum of their unit directions: a leg's root grows
-        away from the body and its neighbours' legs). With neither, id order.
-    """
-    rel = np.asarray(rel, dtype=float).reshape(-1, 2)
-    inside = np.asarray(in_structure, dtype=bool)
-    ids = np.asarray(ids)
-    u = growth_direction(rel, inside, parent)
-    if u is None:
-        return ids[np.argsort(inside, kind="stable")]
-    along = rel @ u
-    across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
-    return ids[np.lexsort((-(along - across), inside))]
 
 
 def _child_grad(parent_value: int) -> int:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.growth import Growth, Medium, classify, complete_graph, load_genome
-from swarm_mj.growth.engine import clearance_order
+from swarm_mj.growth.recruit_order import clearance_order
 
 
 def test_clearance_puts_the_free_robot_beyond_a_tip_first():
@@ -67,7 +67,7 @@ def test_clearance_needs_positions_and_a_known_order():
 
 
 def test_outward_prefers_the_robot_straight_ahead_of_the_parent_to_parent_line():
-    from swarm_mj.growth.engine import outward_order
+    from swarm_mj.growth.recruit_order import outward_order
 
     rel = np.array([[0.12, 0.0],    # 0: free, just ahead
                     [-0.12, 0.0],   # 1: the parent
