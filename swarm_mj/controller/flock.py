@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from swarm_mj.controller.bending import bend_rows, bend_terms
+from swarm_mj.controller.contact_stop import without_contacts
 from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
 from swarm_mj.growth.neighbourhood import directed_order
 
@@ -257,34 +258,6 @@ def drift_towards(rel: np.ndarray, dist: np.ndarray, p: MotionParams) -> np.ndar
     ``rel`` (M, 2), robot frame, whose distances are ``dist`` (M,)."""
     safe = np.where(dist > 0.0, dist, 1.0)
     return np.where((dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
-
-
-def without_contacts(vel: np.ndarray, ir: np.ndarray, p: MotionParams) -> np.ndarray:
-    """Spring commands (M, 2), robot frame, m/s, less what pushes into what the robot
-    touches (``motion.contact_stop``): the IR sensors whose reading (``ir`` (M, 8), m) is
-    below ``contact_stop`` are contacts, and the command becomes the nearest one with no
-    positive component along any contact's direction (the projection onto that cone: the
-    command itself, its projection onto one contact's edge, or zero). A robot squeezed
-    against a wall or another robot then stops pushing it, as a bumper would make it,
-    and keeps only the part of its command that slides along it."""
-    vel = np.asarray(vel, dtype=float)
-    dirs = np.stack([np.cos(p.ir_angles), np.sin(p.ir_angles)], axis=1)  # (8, 2)
-    hit = ir < p.contact_stop  # (M, 8)
-    if not hit.any():
-        return vel.copy()
-
-    def feasible(v):  # (M, 2) -> (M,): pushes into no contact (to rounding)
-        return ~np.any(hit & (v @ dirs.T > 1e-12), axis=1)
-
-    best = np.where(feasible(vel)[:, None], vel, 0.0)
-    gap = np.where(feasible(vel), 0.0, np.hypot(vel[:, 0], vel[:, 1]))  # distance to best
-    for k in range(len(dirs)):
-        comp = vel @ dirs[k]
-        face = vel - comp[:, None] * dirs[k]
-        ok = hit[:, k] & (comp > 0.0) & feasible(face) & (comp < gap)
-        best = np.where(ok[:, None], face, best)
-        gap = np.where(ok, comp, gap)
-    return best
 
 
 def behaviour(

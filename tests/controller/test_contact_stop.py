@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.controller import FlockController
-from swarm_mj.controller.flock import without_contacts
+from swarm_mj.controller.contact_stop import without_contacts
 from tests.controller.test_flock import ANGLES, params, sensing
 
 
