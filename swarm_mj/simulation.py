@@ -396,6 +396,12 @@ class Trial:
         return TravelTracker(self.loco.params.goal, lo.travel, lo.min_match, lo.duration,
                              zone=zone)
 
+    def light_goal(self, travel: TravelTracker) -> None:
+        """Light the goal: the leaders start steering and ``travel`` starts measuring."""
+        self.loco.active = True
+        travel.start(self.sim_time, self.world.poses, self.growth.in_structure(),
+                     self.growth.links())
+
     def _centre(self, poses: np.ndarray, inside: np.ndarray, callers: np.ndarray) -> np.ndarray:
         """(2,) the centre the camera reports: mean of the robots in the arena; with
         ``motion.home = "structure"``, of the living robots in the structure (``inside``
@@ -489,9 +495,7 @@ def run_trial(
     completed = False
     travel = trial.travel_tracker()  # locomotion (docs/locomotion.md); None when off
     if travel is not None and cfg.locomotion.start == "always":
-        trial.loco.active = True
-        travel.start(trial.sim_time, trial.world.poses, trial.growth.in_structure(),
-                     trial.growth.links())
+        trial.light_goal(travel)
     window = max(1, int(round(stop.hold_time / cfg.world.control_period)))
     history = np.empty((window + 1, trial.n, 2))  # ring buffer of positions
     history[0] = trial.world.poses[:, :2]
@@ -525,9 +529,7 @@ def run_trial(
                     t_equilibrium = t - hold
                 if done and travel is not None:  # settled and still: the goal is lit
                     done, lit = False, True
-                    trial.loco.active = True
-                    travel.start(t, trial.world.poses, trial.growth.in_structure(),
-                                 trial.growth.links())
+                    trial.light_goal(travel)
             if per_tick or (done and at_end):
                 frame = trial.frame(info)
                 if lit:
