@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 
 from swarm_mj.errors import RunError
-from swarm_mj.world import fast_compile, objects, raycast, robot
+from swarm_mj.world import fast_compile, kernels, objects, raycast, robot
 from swarm_mj.world.arena import build_spec, place_robots
 from swarm_mj.world.config import WorldConfig
 
@@ -33,6 +33,9 @@ class World:
             ``fast_compile.applies``, ``fast_compile.compile_planar`` with the specs it
             builds, and ``build`` is the placement), ``setup`` (``MjData``, name
             look-ups, the first ``mj_forward``). Informational (``swarm-mj bench``).
+        kernels: True (default): the compiled kernels of ``world/kernels.py`` for the IR
+            ray cast (:meth:`ir_ranges_fast`) and the packed planar :meth:`step`; False:
+            their numpy reference paths. The same bits either way (tests check it).
     """
 
     robot_radius = robot.ROBOT_RADIUS
@@ -45,6 +48,7 @@ class World:
         self.n = cfg.n_robots
         self.ir_range = float(cfg.ir_range)
         self.ir_angles = robot.IR_ANGLES.copy()
+        self.kernels = True
         t0 = time.perf_counter()
         self.initial_poses = place_robots(objects.placement_config(cfg), rng)
         t1 = time.perf_counter()
@@ -172,10 +176,21 @@ class World:
         w = np.asarray(wheel_speeds, dtype=float)
         if w.shape != (self.n, 2):
             raise ValueError(f"wheel_speeds: shape {w.shape}, expected ({self.n}, 2)")
+        m, d = self.model, self.data
+        planar = self.cfg.fidelity == "planar"
+        if planar and self._packed and self.kernels:  # the numpy below, compiled
+            v = np.empty(self.n)
+            kernels.planar_wheels(w, self.max_wheel_speed, self.wheel_radius,
+                                  self.axle_track, v, d.ctrl)
+            for _ in range(self.cfg.substeps):
+                kernels.planar_ctrl(v, d.qpos, d.ctrl)
+                mujoco.mj_step(m, d)
+            self._check()
+            mujoco.mj_kinematics(m, d)  # so site/geom poses match qpos for ir_ranges()
+            return
         # = np.clip (the same values, NaN included), with less call overhead
         w = np.minimum(np.maximum(w, -self.max_wheel_speed), self.max_wheel_speed)
-        m, d = self.model, self.data
-        if self.cfg.fidelity == "planar":
+        if planar:
             v = self.wheel_radius * (w[:, 0] + w[:, 1]) / 2
             om = self.wheel_radius * (w[:, 1] - w[:, 0]) / self.axle_track
             if self._packed:  # robot i's joints and actuators at 3i, 3i+1, 3i+2: views
@@ -258,8 +273,19 @@ class World:
         return pose_sites_z(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
 
     def ir_ranges_fast(self) -> np.ndarray:
-        """The culled analytic ray cast (``raycast.cast``) on the current site poses."""
+        """The culled analytic ray cast (``raycast.cast``) on the current site poses; with
+        :attr:`kernels`, its compiled form ``kernels.sense`` (the same readings)."""
         d = self.data
+        if self.kernels:
+            n, s = self.n, len(self._site_pos)
+            org, dirs, r = np.empty((n, s, 2)), np.empty((n, s, 2)), np.empty((n, s))
+            if kernels.sense(d.xpos, d.xmat, d.xquat, self._body, d.geom_xpos, self._shell,
+                             self._site_pos, self._site_quat, self.robot_radius,
+                             self.ir_range, self.robot_radius + 1e-3, self._rects,
+                             self._circles, org, dirs, r):
+                if self.objects is not None:  # movable objects (world/objects.py)
+                    r = self.objects.see(d, org, dirs, r, self.ir_range)
+                return r
         org, dirs = self.ir_origins()
         centres = d.geom_xpos[self._shell_rows, :2]
         r = raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,

@@ -1,0 +1,258 @@
+"""Compiled kernels (numba) of the IR sense and of the planar control update.
+
+Each kernel is the numpy path it replaces, operation for operation in the same order, so the
+results are the same bits (``tests/world/test_raycast_kernels.py`` checks ``np.array_equal``
+with the reference on random and degenerate scenes):
+
+- :func:`sense` = ``World.ir_origins`` (``world.pose_sites_z``) + ``raycast.cast``: the IR
+  sites posed from the robot bodies, the rays normalised, against the static rectangles and
+  circles within range, then against the other robots' circles. The robot-robot candidates
+  come from a uniform grid of cells no smaller than the k-d tree's query radius (each robot
+  against the robots of its own and the 8 neighbouring cells) instead of
+  ``cKDTree.query_pairs``: every pair closer than the radius is found by both; beyond it
+  a pair changes no reading (see ``raycast.cast``), so the readings are the same.
+- :func:`planar_wheels` and :func:`planar_ctrl` = the numpy of ``World.step``'s packed
+  planar path: the wheel speeds clipped and turned into (v, omega), and every substep
+  the world-frame velocity targets ``v cos(yaw)``, ``v sin(yaw)``.
+
+A minimum is taken as numpy's ``np.minimum`` takes it (:func:`_min`: NaN propagates, of two
+equal values the second), so even the sign of a zero follows the numpy path. Plain loops,
+``cache=True``, ``error_model="numpy"`` (x / 0 is inf or NaN, as in numpy), no
+``fastmath`` (no reassociation, no fused multiply-add), one core.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+_INF = np.inf
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _min(a, b):
+    """``np.minimum(a, b)`` for two floats: NaN if either is NaN, ``b`` when equal."""
+    if a < b or a != a:
+        return a
+    return b
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _max(a, b):
+    """``np.maximum(a, b)`` for two floats: NaN if either is NaN, ``b`` when equal."""
+    if a > b or a != a:
+        return a
+    return b
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _ray_circle(ox, oy, dx, dy, cx, cy, r):
+    """``raycast._ray_circle`` for one ray and one circle (radius ``r``)."""
+    fx = ox - cx
+    fy = oy - cy
+    b = fx * dx + fy * dy
+    cc = (fx * fx + fy * fy) - r * r
+    sq = np.sqrt(b * b - cc)  # NaN where the ray's line misses the circle
+    t0 = -b - sq
+    if t0 >= 0:
+        return t0
+    t1 = -b + sq
+    if t1 >= 0:
+        return t1
+    return _INF
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _slab(o, d, lo, hi):
+    """(tmin, tmax) of ``raycast._ray_rect`` along one axis."""
+    if d == 0:
+        if o >= lo and o <= hi:
+            return -_INF, _INF
+        return _INF, -_INF
+    inv = 1.0 / d
+    ta = (lo - o) * inv
+    tb = (hi - o) * inv
+    return _min(ta, tb), _max(ta, tb)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _ray_rect(ox, oy, dx, dy, x0, y0, x1, y1):
+    """``raycast._ray_rect`` for one ray and one rectangle [x0, x1] x [y0, y1]."""
+    tminx, tmaxx = _slab(ox, dx, x0, x1)
+    tminy, tmaxy = _slab(oy, dy, y0, y1)
+    t_enter = _max(tminx, tminy)
+    t_exit = _min(tmaxx, tmaxy)
+    if not t_enter <= t_exit:
+        return _INF
+    if t_enter >= 0:
+        return t_enter
+    if t_exit >= 0:
+        return t_exit
+    return _INF
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs, unit):
+    """``world.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2), and the unit directions
+    of ``raycast.cast`` into ``unit`` (N, K, 2). ``body`` (N,): the robots' body ids."""
+    for i in range(body.shape[0]):
+        b = body[i]
+        p0, p1 = xpos[b, 0], xpos[b, 1]
+        m0, m1, m3, m4 = xmat[b, 0], xmat[b, 1], xmat[b, 3], xmat[b, 4]
+        a0, a3 = xquat[b, 0], xquat[b, 3]
+        for k in range(site_pos.shape[0]):
+            v0, v1 = site_pos[k, 0], site_pos[k, 1]
+            b0, b1, b2 = site_quat[k, 0], site_quat[k, 1], site_quat[k, 2]
+            org[i, k, 0] = (m0 * v0 + m1 * v1) + p0
+            org[i, k, 1] = (m3 * v0 + m4 * v1) + p1
+            q0 = a0 * b0
+            q1 = a0 * b1 - a3 * b2
+            q2 = a0 * b2 + a3 * b1
+            q3 = a3 * b0
+            zx = 2 * (q1 * q3 + q0 * q2)
+            zy = 2 * (q2 * q3 - q0 * q1)
+            dirs[i, k, 0] = zx
+            dirs[i, k, 1] = zy
+            norm = np.sqrt(zx * zx + zy * zy)
+            unit[i, k, 0] = zx / norm
+            unit[i, k, 1] = zy / norm
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _grid(centres, cell):
+    """Robots sorted by cell of a uniform grid over ``centres`` (N, 2): ``(order, start,
+    ix, iy, nx, ny)``; robot ``order[start[c]:start[c + 1]]`` lie in cell ``c = gx * ny +
+    gy``, ``ix``/``iy`` (N,) each robot's cell. The cell side is ``cell`` (> 0), doubled
+    until there are at most 4 N + 64 cells (any side >= the query radius finds every pair)."""
+    n = centres.shape[0]
+    xmin, ymin = centres[0, 0], centres[0, 1]
+    xmax, ymax = xmin, ymin
+    for i in range(1, n):
+        x, y = centres[i, 0], centres[i, 1]
+        xmin, xmax = min(xmin, x), max(xmax, x)
+        ymin, ymax = min(ymin, y), max(ymax, y)
+    cap = 4 * n + 64
+    while ((xmax - xmin) / cell + 1.0) * ((ymax - ymin) / cell + 1.0) > cap:
+        cell *= 2.0
+    nx = int((xmax - xmin) / cell) + 1
+    ny = int((ymax - ymin) / cell) + 1
+    ix = np.empty(n, dtype=np.int64)
+    iy = np.empty(n, dtype=np.int64)
+    count = np.zeros(nx * ny + 1, dtype=np.int64)
+    for i in range(n):
+        gx = min(int((centres[i, 0] - xmin) / cell), nx - 1)
+        gy = min(int((centres[i, 1] - ymin) / cell), ny - 1)
+        ix[i], iy[i] = gx, gy
+        count[gx * ny + gy + 1] += 1
+    for c in range(nx * ny):
+        count[c + 1] += count[c]
+    fill = count[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = ix[i] * ny + iy[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return order, count, ix, iy, nx, ny
+
+
+@numba.njit(cache=True, error_model="numpy")
+def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, max_range,
+          reach, rects, circles, org, dirs, out):
+    """IR readings of N robots with K rays each: ``World.ir_origins`` + ``raycast.cast``.
+
+    Args:
+        xpos (nbody, 3), xmat (nbody, 9), xquat (nbody, 4): ``data.xpos`` etc. (read only).
+        body (N,) int64: the robots' body ids.
+        gxpos (ngeom, 3): ``data.geom_xpos``; shell (N,) int64: the robots' shell geom ids
+            (the circles' centres, x and y).
+        site_pos (K, 3), site_quat (K, 4): the IR sites in the body frame.
+        radius, max_range, reach: as in ``raycast.cast`` (m).
+        rects (B, 4), circles (C, 3): the static shapes, as in ``raycast.cast``.
+        org, dirs (N, K, 2): written with the rays' origins and (unnormalised) directions.
+        out (N, K): written with the readings in [0, max_range].
+
+    Returns:
+        False (and ``out`` unwritten) where a centre is not finite (no grid): the caller
+        takes the numpy path, True otherwise.
+    """
+    n, s = out.shape[0], out.shape[1]
+    unit = np.empty((n, s, 2))
+    _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs, unit)
+    centres = np.empty((n, 2))
+    for i in range(n):
+        g = shell[i]
+        centres[i, 0], centres[i, 1] = gxpos[g, 0], gxpos[g, 1]
+        if not (np.isfinite(centres[i, 0]) and np.isfinite(centres[i, 1])):
+            return False
+    for i in range(n):
+        for k in range(s):
+            out[i, k] = _INF
+    if n == 0:
+        return True
+    near = max_range + reach + 1e-6  # raycast._CULL_MARGIN
+    for i in range(n):  # static rectangles within range
+        cx, cy = centres[i, 0], centres[i, 1]
+        for j in range(rects.shape[0]):
+            dx = _max(_max(rects[j, 0] - cx, cx - rects[j, 2]), 0.0)
+            dy = _max(_max(rects[j, 1] - cy, cy - rects[j, 3]), 0.0)
+            if dx * dx + dy * dy <= near * near:
+                for k in range(s):
+                    t = _ray_rect(org[i, k, 0], org[i, k, 1], unit[i, k, 0], unit[i, k, 1],
+                                  rects[j, 0], rects[j, 1], rects[j, 2], rects[j, 3])
+                    out[i, k] = _min(out[i, k], t)
+    for i in range(n):  # static circles within range
+        cx, cy = centres[i, 0], centres[i, 1]
+        for j in range(circles.shape[0]):
+            if np.hypot(cx - circles[j, 0], cy - circles[j, 1]) - circles[j, 2] <= near:
+                for k in range(s):
+                    t = _ray_circle(org[i, k, 0], org[i, k, 1], unit[i, k, 0], unit[i, k, 1],
+                                    circles[j, 0], circles[j, 1], circles[j, 2])
+                    out[i, k] = _min(out[i, k], t)
+    if n > 1:
+        cut = reach + max_range + radius  # the k-d tree's query radius in raycast.cast
+        cut2 = cut * cut
+        order, start, ix, iy, nx, ny = _grid(centres, cut)
+        for i in range(n):
+            cx, cy = centres[i, 0], centres[i, 1]
+            for gx in range(max(ix[i] - 1, 0), min(ix[i] + 2, nx)):
+                for gy in range(max(iy[i] - 1, 0), min(iy[i] + 2, ny)):
+                    c = gx * ny + gy
+                    for q in range(start[c], start[c + 1]):
+                        j = order[q]
+                        if j == i:
+                            continue
+                        ex, ey = centres[j, 0] - cx, centres[j, 1] - cy
+                        if ex * ex + ey * ey > cut2:
+                            continue
+                        for k in range(s):
+                            t = _ray_circle(org[i, k, 0], org[i, k, 1], unit[i, k, 0],
+                                            unit[i, k, 1], centres[j, 0], centres[j, 1],
+                                            radius)
+                            out[i, k] = _min(out[i, k], t)
+    for i in range(n):
+        for k in range(s):
+            out[i, k] = _min(out[i, k], max_range)
+    return True
+
+
+@numba.njit(cache=True, error_model="numpy")
+def planar_wheels(w, wmax, wheel_radius, axle_track, v, ctrl):
+    """``World.step``'s planar conversion: wheel speeds ``w`` (N, 2) [left, right] (rad/s)
+    clipped to +-``wmax`` like ``np.minimum(np.maximum(w, -wmax), wmax)``, then ``v``
+    (N,) = r (wl + wr) / 2 written, and omega = r (wr - wl) / track into ``ctrl[3 i + 2]``
+    (packed actuators: robot i's at 3i, 3i+1, 3i+2)."""
+    for i in range(w.shape[0]):
+        wl = _min(_max(w[i, 0], -wmax), wmax)
+        wr = _min(_max(w[i, 1], -wmax), wmax)
+        v[i] = wheel_radius * (wl + wr) / 2
+        ctrl[3 * i + 2] = wheel_radius * (wr - wl) / axle_track
+
+
+@numba.njit(cache=True, error_model="numpy")
+def planar_ctrl(v, qpos, ctrl):
+    """One substep's world-frame velocity targets: ``ctrl[3 i] = v[i] cos(yaw_i)``,
+    ``ctrl[3 i + 1] = v[i] sin(yaw_i)``, ``yaw_i = qpos[3 i + 2]`` (packed joints)."""
+    for i in range(v.shape[0]):
+        yaw = qpos[3 * i + 2]
+        ctrl[3 * i] = v[i] * np.cos(yaw)
+        ctrl[3 * i + 1] = v[i] * np.sin(yaw)
