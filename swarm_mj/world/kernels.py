@@ -92,9 +92,9 @@ def _ray_rect(ox, oy, dx, dy, x0, y0, x1, y1):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs, unit):
-    """``world.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2), and the unit directions
-    of ``raycast.cast`` into ``unit`` (N, K, 2). ``body`` (N,): the robots' body ids."""
+def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs):
+    """``world.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2). ``body`` (N,): the
+    robots' body ids."""
     for i in range(body.shape[0]):
         b = body[i]
         p0, p1 = xpos[b, 0], xpos[b, 1]
@@ -109,13 +109,8 @@ def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs, unit):
             q1 = a0 * b1 - a3 * b2
             q2 = a0 * b2 + a3 * b1
             q3 = a3 * b0
-            zx = 2 * (q1 * q3 + q0 * q2)
-            zy = 2 * (q2 * q3 - q0 * q1)
-            dirs[i, k, 0] = zx
-            dirs[i, k, 1] = zy
-            norm = np.sqrt(zx * zx + zy * zy)
-            unit[i, k, 0] = zx / norm
-            unit[i, k, 1] = zy / norm
+            dirs[i, k, 0] = 2 * (q1 * q3 + q0 * q2)
+            dirs[i, k, 1] = 2 * (q2 * q3 - q0 * q1)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -123,7 +118,8 @@ def _grid(centres, cell):
     """Robots sorted by cell of a uniform grid over ``centres`` (N, 2): ``(order, start,
     ix, iy, nx, ny)``; robot ``order[start[c]:start[c + 1]]`` lie in cell ``c = gx * ny +
     gy``, ``ix``/``iy`` (N,) each robot's cell. The cell side is ``cell`` (> 0), doubled
-    until there are at most 4 N + 64 cells (any side >= the query radius finds every pair)."""
+    until there are at most 16 N + 64 cells (any side >= the query radius finds every
+    pair)."""
     n = centres.shape[0]
     xmin, ymin = centres[0, 0], centres[0, 1]
     xmax, ymax = xmin, ymin
@@ -131,7 +127,7 @@ def _grid(centres, cell):
         x, y = centres[i, 0], centres[i, 1]
         xmin, xmax = min(xmin, x), max(xmax, x)
         ymin, ymax = min(ymin, y), max(ymax, y)
-    cap = 4 * n + 64
+    cap = 16 * n + 64
     while ((xmax - xmin) / cell + 1.0) * ((ymax - ymin) / cell + 1.0) > cap:
         cell *= 2.0
     nx = int((xmax - xmin) / cell) + 1
@@ -160,6 +156,11 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
           reach, rects, circles, org, dirs, out):
     """IR readings of N robots with K rays each: ``World.ir_origins`` + ``raycast.cast``.
 
+    Robot by robot: its candidate shapes (the static rectangles, then circles, within
+    range; then the robots of the neighbouring cells closer than the k-d tree's radius),
+    and only if it has any, its unit rays against them in that order; a robot without
+    candidates reads ``max_range`` on every ray (``min(inf, max_range)``).
+
     Args:
         xpos (nbody, 3), xmat (nbody, 9), xquat (nbody, 4): ``data.xpos`` etc. (read only).
         body (N,) int64: the robots' body ids.
@@ -176,62 +177,73 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
         takes the numpy path, True otherwise.
     """
     n, s = out.shape[0], out.shape[1]
-    unit = np.empty((n, s, 2))
-    _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs, unit)
+    _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs)
+    if n == 0:
+        return True
     centres = np.empty((n, 2))
     for i in range(n):
         g = shell[i]
         centres[i, 0], centres[i, 1] = gxpos[g, 0], gxpos[g, 1]
         if not (np.isfinite(centres[i, 0]) and np.isfinite(centres[i, 1])):
             return False
-    for i in range(n):
-        for k in range(s):
-            out[i, k] = _INF
-    if n == 0:
-        return True
     near = max_range + reach + 1e-6  # raycast._CULL_MARGIN
-    for i in range(n):  # static rectangles within range
+    cut = reach + max_range + radius  # the k-d tree's query radius in raycast.cast
+    cut2 = cut * cut
+    order, start, ix, iy, nx, ny = _grid(centres, cut)
+    nr, nc = rects.shape[0], circles.shape[0]
+    hit_r = np.empty(nr, dtype=np.bool_)
+    hit_c = np.empty(nc, dtype=np.bool_)
+    nbr = np.empty(n, dtype=np.int64)
+    ux = np.empty(s)
+    uy = np.empty(s)
+    for i in range(n):
         cx, cy = centres[i, 0], centres[i, 1]
-        for j in range(rects.shape[0]):
+        found = False
+        for j in range(nr):  # static rectangles within range
             dx = _max(_max(rects[j, 0] - cx, cx - rects[j, 2]), 0.0)
             dy = _max(_max(rects[j, 1] - cy, cy - rects[j, 3]), 0.0)
-            if dx * dx + dy * dy <= near * near:
-                for k in range(s):
-                    t = _ray_rect(org[i, k, 0], org[i, k, 1], unit[i, k, 0], unit[i, k, 1],
-                                  rects[j, 0], rects[j, 1], rects[j, 2], rects[j, 3])
-                    out[i, k] = _min(out[i, k], t)
-    for i in range(n):  # static circles within range
-        cx, cy = centres[i, 0], centres[i, 1]
-        for j in range(circles.shape[0]):
-            if np.hypot(cx - circles[j, 0], cy - circles[j, 1]) - circles[j, 2] <= near:
-                for k in range(s):
-                    t = _ray_circle(org[i, k, 0], org[i, k, 1], unit[i, k, 0], unit[i, k, 1],
-                                    circles[j, 0], circles[j, 1], circles[j, 2])
-                    out[i, k] = _min(out[i, k], t)
-    if n > 1:
-        cut = reach + max_range + radius  # the k-d tree's query radius in raycast.cast
-        cut2 = cut * cut
-        order, start, ix, iy, nx, ny = _grid(centres, cut)
-        for i in range(n):
-            cx, cy = centres[i, 0], centres[i, 1]
+            hit_r[j] = dx * dx + dy * dy <= near * near
+            found |= hit_r[j]
+        for j in range(nc):  # static circles within range
+            hit_c[j] = (np.hypot(cx - circles[j, 0], cy - circles[j, 1]) - circles[j, 2]
+                        <= near)
+            found |= hit_c[j]
+        m = 0
+        if n > 1:  # the other robots closer than cut
             for gx in range(max(ix[i] - 1, 0), min(ix[i] + 2, nx)):
                 for gy in range(max(iy[i] - 1, 0), min(iy[i] + 2, ny)):
                     c = gx * ny + gy
                     for q in range(start[c], start[c + 1]):
                         j = order[q]
-                        if j == i:
-                            continue
                         ex, ey = centres[j, 0] - cx, centres[j, 1] - cy
-                        if ex * ex + ey * ey > cut2:
-                            continue
-                        for k in range(s):
-                            t = _ray_circle(org[i, k, 0], org[i, k, 1], unit[i, k, 0],
-                                            unit[i, k, 1], centres[j, 0], centres[j, 1],
-                                            radius)
-                            out[i, k] = _min(out[i, k], t)
-    for i in range(n):
+                        if j != i and ex * ex + ey * ey <= cut2:
+                            nbr[m] = j
+                            m += 1
+        if not found and m == 0:
+            for k in range(s):
+                out[i, k] = _min(_INF, max_range)
+            continue
+        for k in range(s):  # the unit rays, as raycast.cast normalises them
+            zx, zy = dirs[i, k, 0], dirs[i, k, 1]
+            norm = np.sqrt(zx * zx + zy * zy)
+            ux[k], uy[k] = zx / norm, zy / norm
         for k in range(s):
-            out[i, k] = _min(out[i, k], max_range)
+            ox, oy = org[i, k, 0], org[i, k, 1]
+            dx, dy = ux[k], uy[k]
+            t = _INF
+            for j in range(nr):
+                if hit_r[j]:
+                    t = _min(t, _ray_rect(ox, oy, dx, dy, rects[j, 0], rects[j, 1],
+                                          rects[j, 2], rects[j, 3]))
+            for j in range(nc):
+                if hit_c[j]:
+                    t = _min(t, _ray_circle(ox, oy, dx, dy, circles[j, 0], circles[j, 1],
+                                            circles[j, 2]))
+            for q in range(m):
+                j = nbr[q]
+                t = _min(t, _ray_circle(ox, oy, dx, dy, centres[j, 0], centres[j, 1],
+                                        radius))
+            out[i, k] = _min(t, max_range)
     return True
 
 
