@@ -268,3 +268,14 @@ def planar_ctrl(v, qpos, ctrl):
         yaw = qpos[3 * i + 2]
         ctrl[3 * i] = v[i] * np.cos(yaw)
         ctrl[3 * i + 1] = v[i] * np.sin(yaw)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def poses(qpos, q, out):
+    """``World.poses``: ``out`` (N, 3) = ``qpos[q]`` (``q`` (N, 3) int64: the x, y, yaw
+    addresses) with the yaw wrapped as ``(yaw + pi) % (2 pi) - pi`` (Python's / numpy's
+    float modulo: the sign of the divisor)."""
+    for i in range(q.shape[0]):
+        out[i, 0] = qpos[q[i, 0]]
+        out[i, 1] = qpos[q[i, 1]]
+        out[i, 2] = (qpos[q[i, 2]] + np.pi) % (2 * np.pi) - np.pi

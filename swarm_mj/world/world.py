@@ -85,7 +85,8 @@ class World:
         self._site_pos, self._site_quat = ir_site_frames()
         assert not np.any(self._site_quat[:, 3]), "pose_sites_z needs horizontal site z axes"
         jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
-        self._q = np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
+        self._q = np.ascontiguousarray(np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)],
+                                                axis=1).reshape(n, 3), dtype=np.int64)
         self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
         if cfg.fidelity == "planar":
             self._act = np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
@@ -242,6 +243,10 @@ class World:
     @property
     def poses(self) -> np.ndarray:
         """(N, 3) x, y (m), yaw (rad, in [-pi, pi))."""
+        if self.kernels:  # the same numbers as the numpy below
+            out = np.empty((self.n, 3))
+            kernels.poses(self.data.qpos, self._q, out)
+            return out
         out = self.data.qpos[self._q]
         out[:, 2] = (out[:, 2] + np.pi) % (2 * np.pi) - np.pi
         return out

@@ -142,6 +142,23 @@ def test_planar_kernels_equal_the_numpy_step():
     _same(ctrl[1::3], v * np.sin(qpos[2::3]))
 
 
+def test_poses_kernel_wraps_the_yaw_as_numpy():
+    rng = np.random.default_rng(12)
+    yaw = np.concatenate([rng.uniform(-10, 10, 3000), rng.uniform(-1e6, 1e6, 300),
+                          [np.pi, -np.pi, 3 * np.pi, 0.0, -0.0, 1e300, -1e-300, np.inf,
+                           np.nan, np.nextafter(np.pi, 0), np.nextafter(-np.pi, 0)]])
+    n = len(yaw)
+    qpos = rng.normal(size=3 * n + 5)
+    q = rng.permutation(3 * n + 5)[:3 * n].reshape(n, 3).astype(np.int64)
+    qpos[q[:, 2]] = yaw
+    out = np.empty((n, 3))
+    with np.errstate(invalid="ignore"):
+        kernels.poses(qpos, q, out)
+        ref = qpos[q]
+        ref[:, 2] = (ref[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    _same(out, ref)
+
+
 OBSTACLES = ({"kind": "box", "pos": (0.2, -0.15), "size": (0.06, 0.1)},
              {"kind": "cylinder", "pos": (-0.2, 0.2), "radius": 0.07})
 
@@ -169,6 +186,7 @@ def test_world_with_kernels_equals_the_numpy_world(fidelity, objects):
         b.step(speeds)
         _same(a.data.qpos, b.data.qpos)
         _same(a.data.ctrl, b.data.ctrl)
+        _same(a.poses, b.poses)
         ra, rb = a.ir_ranges(), b.ir_ranges()
         _same(ra, rb)
         hits += int(np.sum(ra < cfg.ir_range))
