@@ -151,6 +151,47 @@ def _grid(centres, cell):
     return order, count, ix, iy, nx, ny
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _neighbours(i, centres, order, start, ix, iy, nx, ny, cut2, nbr):
+    """The robots j != i of the cells around robot i's (a grid of :func:`_grid`) with
+    squared distance <= ``cut2`` written to ``nbr[:m]`` in cell order; returns m."""
+    cx, cy = centres[i, 0], centres[i, 1]
+    m = 0
+    for gx in range(max(ix[i] - 1, 0), min(ix[i] + 2, nx)):
+        for gy in range(max(iy[i] - 1, 0), min(iy[i] + 2, ny)):
+            c = gx * ny + gy
+            for q in range(start[c], start[c + 1]):
+                j = order[q]
+                ex, ey = centres[j, 0] - cx, centres[j, 1] - cy
+                if j != i and ex * ex + ey * ey <= cut2:
+                    nbr[m] = j
+                    m += 1
+    return m
+
+
+@numba.njit(cache=True, error_model="numpy")
+def grid_pairs(centres, cut):
+    """(P, 2) int64 pairs i < j of ``centres`` (N, 2) closer than ``cut`` (squared
+    distance <= cut^2), as :func:`sense` finds them, sorted (for tests against
+    ``cKDTree.query_pairs``)."""
+    n = centres.shape[0]
+    if n < 2:
+        return np.zeros((0, 2), dtype=np.int64)
+    order, start, ix, iy, nx, ny = _grid(centres, cut)
+    nbr = np.empty(n, dtype=np.int64)
+    found = []
+    for i in range(n):
+        m = _neighbours(i, centres, order, start, ix, iy, nx, ny, cut * cut, nbr)
+        for q in range(m):
+            if i < nbr[q]:
+                found.append((i, nbr[q]))
+    out = np.empty((len(found), 2), dtype=np.int64)
+    for k in range(len(found)):
+        out[k, 0], out[k, 1] = found[k]
+    keys = out[:, 0] * n + out[:, 1]
+    return out[np.argsort(keys)]
+
+
 @numba.njit(cache=True, error_model="numpy")
 def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, max_range,
           reach, rects, circles, org, dirs, out):
@@ -208,17 +249,7 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
             hit_c[j] = (np.hypot(cx - circles[j, 0], cy - circles[j, 1]) - circles[j, 2]
                         <= near)
             found |= hit_c[j]
-        m = 0
-        if n > 1:  # the other robots closer than cut
-            for gx in range(max(ix[i] - 1, 0), min(ix[i] + 2, nx)):
-                for gy in range(max(iy[i] - 1, 0), min(iy[i] + 2, ny)):
-                    c = gx * ny + gy
-                    for q in range(start[c], start[c + 1]):
-                        j = order[q]
-                        ex, ey = centres[j, 0] - cx, centres[j, 1] - cy
-                        if j != i and ex * ex + ey * ey <= cut2:
-                            nbr[m] = j
-                            m += 1
+        m = _neighbours(i, centres, order, start, ix, iy, nx, ny, cut2, nbr)
         if not found and m == 0:
             for k in range(s):
                 out[i, k] = _min(_INF, max_range)

@@ -113,6 +113,26 @@ def test_sense_finds_the_pairs_of_the_kd_tree_at_any_spread(spread):
     assert np.sum(a < 0.1) > 50
 
 
+@pytest.mark.parametrize("n, side", [(2, 0.2), (300, 3.0), (1000, 1.0), (500, 1e4)])
+def test_grid_finds_the_pairs_of_the_kd_tree(n, side):
+    """The same pairs as ``cKDTree.query_pairs``; at side 1e4, 10 clusters of 1 m far apart
+    (the cells grow)."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(n)
+    centres = rng.uniform(-0.5, 0.5, (n, 2)) * min(side, 1.0)
+    if side > 100:
+        centres += rng.uniform(-side / 2, side / 2, (10, 2))[np.arange(n) % 10]
+    else:
+        centres *= side / min(side, 1.0)
+    cut = REACH + 0.1 + R
+    tree = cKDTree(centres).query_pairs(cut, output_type="ndarray")
+    tree = tree[np.argsort(tree[:, 0] * n + tree[:, 1])]
+    grid = kernels.grid_pairs(centres, cut)
+    assert np.array_equal(grid, tree.astype(np.int64).reshape(-1, 2))
+    assert len(grid) >= n // 4
+
+
 def test_sense_small_and_refused_scenes():
     for n in (0, 1):
         (a, *_), (b, *_) = _both(np.zeros((n, 2)), np.zeros(n), 0.1, WALLS)
