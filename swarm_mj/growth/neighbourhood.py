@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
+from swarm_mj.growth.delaunay_kernels import pruned_graph
 from swarm_mj.growth.retriangulate import DelaunayCache
 
 
@@ -47,6 +48,18 @@ class Graph:
         g = cls.__new__(cls)
         g.n = int(n)
         g._csr(np.stack([i, j], axis=1), checked=True)
+        return g
+
+    @classmethod
+    def _of_csr(cls, n: int, edges: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                keys: np.ndarray) -> Graph:
+        """The graph of the arrays a ``Graph`` holds, built elsewhere
+        (:func:`.delaunay_kernels.pruned_graph`): ``edges`` (E, 2) int32, ``indptr``
+        (n + 1,) int64, ``indices`` (2 E,) int32, and the edges' keys ``i * n + j`` (E,)
+        int64 that :meth:`has_edges` looks up."""
+        g = cls.__new__(cls)
+        g.n = int(n)
+        g.edges, g.indptr, g.indices, g._keys = edges, indptr, indices, keys
         return g
 
     def _csr(self, e: np.ndarray, checked: bool = False) -> None:
@@ -275,8 +288,12 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
     if cache is not None and n < CACHE_MIN_AGENTS:
         cache = None  # Qhull is as quick as the flips for so few
+    if cache is not None and cache.compiled:
+        pts = np.ascontiguousarray(pts)
     if cache is not None and cache.update(pts):
         cache.reused += 1
+        if cache.compiled:
+            return Graph._of_csr(n, *pruned_graph(pts, cache.tri, cache.nbr, n, float(cutoff)))
         i, j = np.divmod(cache.edge_keys(), n)
         x, y = pts[:, 0].copy(), pts[:, 1].copy()  # contiguous: quicker gathers
         dx, dy = x[i] - x[j], y[i] - y[j]

@@ -36,6 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj.growth import delaunay_kernels
+
 #: Relative safety margin of every geometric test (Qhull's rounding is ~1e-15 S).
 _TOL = 1e-11
 #: At most this many rounds of independent flips per update, else Qhull.
@@ -80,9 +82,14 @@ class DelaunayCache:
     opposite ``tri[t, k]``; ``opp[t, k]`` the slot of ``t`` in that neighbour. Counters
     ``reused``, ``rebuilt``, ``flips`` and ``rounds`` say how updates went, ``why`` why the
     last one needed Qhull (for tests and benchmarks).
+
+    ``compiled``: repair with the compiled kernel (:func:`.delaunay_kernels.repair`), which
+    does what the numpy path :meth:`_repair` does, to the last flip; False: the numpy path
+    (the reference).
     """
 
-    def __init__(self):
+    def __init__(self, compiled: bool = True):
+        self.compiled = bool(compiled)
         self.n = -1
         self.tri: np.ndarray | None = None
         self.nbr: np.ndarray | None = None
@@ -146,7 +153,16 @@ class DelaunayCache:
         module docstring); False when Qhull is needed (the cache is then emptied)."""
         if self.tri is None or len(points) != self.n:
             return False
-        ok = self._repair(np.asarray(points, dtype=np.float64))
+        pts = np.asarray(points, dtype=np.float64)
+        if self.compiled:
+            code, rounds, flips = delaunay_kernels.repair(
+                np.ascontiguousarray(pts), self.tri, self.nbr, self.opp, self.n, _TOL,
+                _MAX_ROUNDS)
+            self.rounds += rounds
+            self.flips += flips
+            ok = code == delaunay_kernels.OK or self._fail(delaunay_kernels.WHY[code])
+        else:
+            ok = self._repair(pts)
         if not ok:
             self.reset()
         return ok
