@@ -25,6 +25,14 @@ returns the same triangles. Anything else -- a triangle turned over away from th
 near-degenerate test, too many rounds, coincident points -- falls back to Qhull, and the
 cache restarts from Qhull's triangulation. The graph built from either is the same.
 
+A triangle turned over that no flip mends, found before any flip, is most often a robot
+that crossed two thin triangles in one tick (robots in a row along a wall): the repair then
+goes half way first and on from there (``_toward``, at most ``_SPLITS`` halvings deep);
+the intermediate triangulations are proved like any other, and only the last one counts.
+
+The repair runs as a compiled kernel (:mod:`.delaunay_kernels`) that makes the same flips
+as the numpy path ``_repair``, kept as the reference (``DelaunayCache(compiled=False)``).
+
 Margins (``S`` = max(1, largest absolute coordinate), m): orientation determinants
 (twice the signed area) must exceed ``_TOL * S^2``; the in-circle determinant of a real
 edge must exceed ``_TOL * S^2 * (2 A + 4 l^2)``, ``A`` the triangle's area and ``l`` its
@@ -42,6 +50,8 @@ from swarm_mj.growth import delaunay_kernels
 _TOL = 1e-11
 #: At most this many rounds of independent flips per update, else Qhull.
 _MAX_ROUNDS = 40
+#: At most this many halvings of a tick's motion when triangles turned over (``_toward``).
+_SPLITS = 4
 
 _NEXT = np.array([1, 2, 0])
 _PREV = np.array([2, 0, 1])
@@ -94,15 +104,17 @@ class DelaunayCache:
         self.tri: np.ndarray | None = None
         self.nbr: np.ndarray | None = None
         self.opp: np.ndarray | None = None
+        self.points: np.ndarray | None = None  # (N, 2): what tri is the triangulation of
         self.reused = 0
         self.rebuilt = 0
         self.flips = 0
         self.rounds = 0
+        self.splits = 0  # halvings of a tick's motion (see _toward)
         self.why = ""  # why the last update needed Qhull
 
     # ------------------------------------------------------------------ set up
     def reset(self) -> None:
-        self.n, self.tri, self.nbr, self.opp = -1, None, None, None
+        self.n, self.tri, self.nbr, self.opp, self.points = -1, None, None, None, None
 
     def load(self, points: np.ndarray, simplices: np.ndarray, neighbors: np.ndarray) -> None:
         """Start from Qhull's triangulation of ``points`` (N, 2) (caller's indices):
@@ -145,6 +157,7 @@ class DelaunayCache:
         self.opp = np.argmax(self.nbr[self.nbr] == np.arange(len(self.nbr))[:, None, None],
                              axis=2)
         self.n = n
+        self.points = np.array(points, dtype=np.float64)  # those the triangulation is of
 
     # ------------------------------------------------------------------ update
     def update(self, points: np.ndarray) -> bool:
@@ -153,19 +166,38 @@ class DelaunayCache:
         module docstring); False when Qhull is needed (the cache is then emptied)."""
         if self.tri is None or len(points) != self.n:
             return False
-        pts = np.asarray(points, dtype=np.float64)
-        if self.compiled:
-            code, rounds, flips = delaunay_kernels.repair(
-                np.ascontiguousarray(pts), self.tri, self.nbr, self.opp, self.n, _TOL,
-                _MAX_ROUNDS)
-            self.rounds += rounds
-            self.flips += flips
-            ok = code == delaunay_kernels.OK or self._fail(delaunay_kernels.WHY[code])
+        pts = np.ascontiguousarray(points, dtype=np.float64)
+        ok = self._toward(self.points, pts, _SPLITS)
+        if ok:
+            self.points = pts.copy()
         else:
-            ok = self._repair(pts)
-        if not ok:
             self.reset()
         return ok
+
+    def _toward(self, old: np.ndarray, new: np.ndarray, splits: int) -> bool:
+        """Repair the triangulation proved for ``old`` (N, 2) into that of ``new``. A
+        triangle turned over that no flip mends is most often a robot that crossed two
+        thin triangles in one tick (robots along a wall); when that stops the repair before
+        any flip, go half way first, then on (at most ``splits`` halvings deep). Only the
+        last step's proof counts: the triangulation is proved for ``new`` or not at all."""
+        flips = self.flips
+        if self._attempt(new):
+            return True
+        if splits == 0 or self.why != "turned over inside" or self.flips != flips:
+            return False
+        self.splits += 1
+        mid = old + 0.5 * (new - old)
+        return self._toward(old, mid, splits - 1) and self._toward(mid, new, splits - 1)
+
+    def _attempt(self, pts: np.ndarray) -> bool:
+        """One repair towards ``pts`` (N, 2) contiguous: the kernel or the numpy path."""
+        if not self.compiled:
+            return self._repair(pts)
+        code, rounds, flips = delaunay_kernels.repair(
+            pts, self.tri, self.nbr, self.opp, self.n, _TOL, _MAX_ROUNDS)
+        self.rounds += rounds
+        self.flips += flips
+        return code == delaunay_kernels.OK or self._fail(delaunay_kernels.WHY[code])
 
     def _repair(self, pts: np.ndarray) -> bool:
         n = self.n

@@ -31,8 +31,8 @@ def _same_cache(k, r):
     if k.tri is not None:
         for name in ("tri", "nbr", "opp"):
             assert np.array_equal(getattr(k, name), getattr(r, name)), name
-    assert ((k.reused, k.rebuilt, k.flips, k.rounds, k.why)
-            == (r.reused, r.rebuilt, r.flips, r.rounds, r.why))
+    assert ((k.reused, k.rebuilt, k.flips, k.rounds, k.splits, k.why)
+            == (r.reused, r.rebuilt, r.flips, r.rounds, r.splits, r.why))
 
 
 def _replay(seq, cutoffs=(0.3, np.inf)):
@@ -77,9 +77,22 @@ def test_moving_flock_same_flips_as_numpy(n, step, seed, jumps):
     assert k.reused > 10 and k.flips > 0  # the flips were exercised
 
 
+def test_robots_along_a_wall_same_as_numpy():
+    """Robots in a row along a wall (thin triangles) jostling: repairs that go half way
+    first (``splits``), the same in both paths."""
+    rng = np.random.default_rng(0)
+    bulk = rng.uniform((0.0, 0.3), (3.0, 1.5), (40, 2))
+    seq = [np.r_[bulk + rng.normal(0.0, 0.002, bulk.shape),
+                 np.c_[np.linspace(0.0, 3.0, 16), rng.uniform(0.0, 0.01, 16)]]
+           for _ in range(8)]
+    k = _replay(seq)
+    assert k.splits > 0
+
+
 def test_failures_same_as_numpy(monkeypatch):
     """Moves that the repair cannot prove, one per reason, and moves that it can: each
-    update succeeds or fails the same way, for the same reason, after the same flips."""
+    update succeeds or fails the same way, for the same reason, after the same flips (one
+    attempt each: no halving of the motion)."""
     from scipy.spatial import ConvexHull
 
     import swarm_mj.growth.retriangulate as rt
@@ -106,6 +119,7 @@ def test_failures_same_as_numpy(monkeypatch):
     cases += [("hull", nan, 40), ("flat triangle", np.where(base > 1.9, np.inf, base), 40)]
     cases += [(None, base + rng.normal(0.0, s, base.shape), 40)
               for s in (0.002, 0.02, 0.05, 0.1, 0.3) for _ in range(3)]
+    monkeypatch.setattr(rt, "_SPLITS", 0)
     for why, moved, rounds in cases:
         monkeypatch.setattr(rt, "_MAX_ROUNDS", rounds)
         k, r = DelaunayCache(), DelaunayCache(compiled=False)

@@ -70,6 +70,19 @@ def test_cache_survives_hull_changes_and_jumps():
     assert cache.reused > 30 and cache.rebuilt >= 2
 
 
+def test_robots_along_a_wall_repaired_in_halves():
+    """A robot of a row along a wall crosses two thin triangles in one tick: no single flip
+    mends the turned-over triangle, the repair goes half way first (``splits``) instead of
+    calling Qhull, and the graph is Qhull's."""
+    rng = np.random.default_rng(1)
+    bulk = rng.uniform((0.0, 0.3), (3.0, 1.5), (40, 2))
+    cache = DelaunayCache()
+    for _ in range(10):
+        pts = np.r_[bulk, np.c_[np.linspace(0.0, 3.0, 16), rng.uniform(0.0, 0.01, 16)]]
+        _assert_same(pruned_delaunay(pts, np.inf), pruned_delaunay(pts, np.inf, cache=cache))
+    assert cache.splits >= 5 and cache.rebuilt <= 3 and cache.reused >= 7
+
+
 @pytest.mark.parametrize("case", ["grid", "cocircular", "duplicates", "collinear", "small",
                                   "near_grid", "near_duplicate", "scaled"])
 def test_adversarial_inputs_same_graph_as_fresh(case):
