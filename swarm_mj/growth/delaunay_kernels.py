@@ -220,14 +220,11 @@ def repair(pts, tri, nbr, opp, n, tol, max_rounds):
         if s // 3 < nf[s]:  # every edge once
             sl[m] = s
             m += 1
-    cand = np.empty(ns, dtype=np.bool_)
+    cand = np.empty(ns, dtype=np.bool_)  # later rounds may test an edge from both sides
     csl = np.empty(ns, dtype=np.int64)
     csu = np.empty(ns, dtype=np.int64)
     claim = np.empty(nt, dtype=np.int64)
     mended = np.empty(nt, dtype=np.bool_)
-    group = np.empty((ns, 6), dtype=np.int64)
-    go = np.empty(ns, dtype=np.bool_)
-    dirty = np.empty(6 * ns, dtype=np.int64)
     rounds, flips = 0, 0
     for _ in range(max_rounds):
         rounds += 1
@@ -294,6 +291,9 @@ def repair(pts, tri, nbr, opp, n, tol, max_rounds):
                 kc += 1
         if kc == 0:
             return _hull_ok(x, y, tf, nf, n, real, o_tri), rounds, flips
+        group = np.empty((kc, 6), dtype=np.int64)
+        go = np.empty(kc, dtype=np.bool_)
+        dirty = np.empty(6 * kc, dtype=np.int64)
         # independent flips: each claims its two triangles and their four outer
         # neighbours; the lowest claim on all six goes ahead this round
         for k in range(kc):

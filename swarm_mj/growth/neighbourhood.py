@@ -254,9 +254,11 @@ def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     return np.stack([key // m, key % m], axis=1).astype(e.dtype)
 
 
-#: Below this many agents ``pruned_delaunay`` ignores its cache (measured on the bench's
-#: trial, wall time per call with the graph, best of 6 x 300 ticks on a loaded machine:
-#: 50 agents 0.52 ms with the flips, 0.46 ms with Qhull; 100: 0.44 / 0.64; 200: 1.1 / 1.3).
+#: Below this many agents ``pruned_delaunay`` ignores a numpy-path cache
+#: (``DelaunayCache(compiled=False)``; measured on the bench's trial, wall time per call
+#: with the graph, best of 6 x 300 ticks on a loaded machine: 50 agents 0.52 ms with the
+#: flips, 0.46 ms with Qhull; 100: 0.44 / 0.64; 200: 1.1 / 1.3). The compiled cache is
+#: used at every size: 20 agents ~10 us per call with it, ~0.3-0.7 ms with Qhull.
 CACHE_MIN_AGENTS = 100
 
 
@@ -286,8 +288,8 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
     n = len(pts)
     if n < 2:
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
-    if cache is not None and n < CACHE_MIN_AGENTS:
-        cache = None  # Qhull is as quick as the flips for so few
+    if cache is not None and not cache.compiled and n < CACHE_MIN_AGENTS:
+        cache = None  # Qhull is as quick as the numpy flips for so few
     if cache is not None and cache.compiled:
         pts = np.ascontiguousarray(pts)
     if cache is not None and cache.update(pts):

@@ -174,3 +174,13 @@ def test_pruned_graph_is_the_numpy_graph(cutoff):
     assert np.array_equal(keys, ref.edges[:, 0].astype(np.int64) * n + ref.edges[:, 1])
     assert np.array_equal(ref.has_edges(i, j), Graph._of_csr(
         n, edges, indptr, indices, keys).has_edges(i, j))
+
+
+def test_compiled_cache_serves_small_flocks_too(monkeypatch):
+    """The compiled cache repairs at every size (20 robots: the paper's flocks); a numpy-path
+    cache leaves flocks under CACHE_MIN_AGENTS to Qhull. The graphs are the same."""
+    monkeypatch.setattr(nb, "CACHE_MIN_AGENTS", 100)
+    k, r = DelaunayCache(), DelaunayCache(compiled=False)
+    for pts in _walk(20, 10, 0.005, 4):
+        _same_graph(pruned_delaunay(pts, 0.3, cache=k), pruned_delaunay(pts, 0.3, cache=r))
+    assert k.reused >= 8 and r.reused == 0 and r.rebuilt == 0
