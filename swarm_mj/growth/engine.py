@@ -189,6 +189,8 @@ class Growth:
         self.medium = medium
         self.seed_agent = int(seed_agent)
         self.vectorised = vectorised
+        self.memo_genome = True  # see _apply_genome
+        self._genome_memo: tuple | None = None
         p = genome.n_ports
         self.retry = int(retry) if retry else 2 * (medium.max_latency + 1) + 1
         self.timeout = int(timeout) if timeout else 3 * self.retry
@@ -468,7 +470,7 @@ class Growth:
 
         # (a) genome -> ports
         if self.vectorised:
-            self.genome.apply_all(self.grad, self.in_state, self.out_state)
+            self._apply_genome()
         else:
             for i in range(self.n):
                 self.genome.apply_agent(self.grad[i], self.in_state[i], self.out_state[i])
@@ -500,6 +502,26 @@ class Growth:
         return StepReport(now, list(self._new_links), list(self.events),
                           self.medium.messages_sent - sent0,
                           self.medium.messages_dropped - dropped0)
+
+    def _apply_genome(self) -> None:
+        """``genome.apply_all`` on every agent. It is a pure function of each agent's
+        gradients and port states and of the genome: a step whose states are all those of
+        the last call's input gets the last call's output without evaluating the rules
+        (most steps, once a structure settles: 60 % of the bench's first 60 ticks, 82 % of
+        a fig5_creature trial). ``memo_genome = False``: always evaluate (the reference)."""
+        g, arrays = self.genome, (self.grad, self.in_state, self.out_state)
+        if not self.memo_genome:
+            g.apply_all(*arrays)
+            return
+        key = (g, tuple(g.params.items()), b"".join(a.tobytes() for a in arrays))
+        memo = self._genome_memo
+        if (memo is not None and memo[0][0] is g and memo[0][1] == key[1]
+                and memo[0][2] == key[2]):
+            for a, out in zip(arrays, memo[1], strict=True):
+                a[...] = out
+            return
+        g.apply_all(*arrays)
+        self._genome_memo = (key, tuple(a.copy() for a in arrays))
 
     def run(self, graph: Graph, max_steps: int) -> int:
         """Step on a static ``graph`` until quiescent or ``max_steps``; returns steps taken."""

@@ -124,6 +124,41 @@ def test_per_agent_and_vectorised_genome_give_identical_runs():
     assert runs[0] == runs[1]
 
 
+@pytest.mark.parametrize(("name", "repair"), [("creature", 0), ("chain", 6)])
+def test_memo_of_the_genome_gives_identical_runs(name, repair, monkeypatch):
+    """A step whose agent states are those of the last genome call reuses its output
+    (``memo_genome``): the same run, state for state, as evaluating every step, with a
+    changing graph, a lossy medium and (chain) self-repair dissolving agents."""
+    genome = load_genome(name)
+    calls = [0]
+    apply_all = type(genome).apply_all
+
+    def counted(self, *a):
+        calls[0] += 1
+        return apply_all(self, *a)
+
+    monkeypatch.setattr(type(genome), "apply_all", counted)
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(0, 6, size=(40, 2))
+    graphs = [pruned_delaunay(pts + rng.normal(0, 0.3, pts.shape), 1.5) for _ in range(7)]
+    runs, counts = [], []
+    for memo in (True, False):
+        medium = Medium(np.random.default_rng(5), loss=0.2, latency=(0, 1), duplicate=0.1)
+        gr = Growth(genome, 40, medium, repair_timeout=repair)
+        gr.memo_genome = memo
+        calls[0] = 0
+        states = []
+        for k in range(150):
+            if repair and k == 60:
+                gr.silent[np.flatnonzero(gr.in_structure())[1:3]] = True  # two fall silent
+            gr.step(graphs[k % 7] if k % 20 < 10 else graphs[0])
+            states.append(gr.state_bytes())
+        runs.append(states)
+        counts.append(calls[0])
+    assert runs[0] == runs[1]
+    assert counts[1] == 150 and counts[0] < 50, counts  # most steps reused the output
+
+
 def test_same_seed_same_run_and_links_are_sorted():
     genome = load_genome("creature")
     pts = np.random.default_rng(2).uniform(0, 5, size=(30, 2))
