@@ -25,10 +25,10 @@ returns the same triangles. Anything else -- a triangle turned over away from th
 near-degenerate test, too many rounds, coincident points -- falls back to Qhull, and the
 cache restarts from Qhull's triangulation. The graph built from either is the same.
 
-A triangle turned over that no flip mends, found before any flip, is most often a robot
-that crossed two thin triangles in one tick (robots in a row along a wall): the repair then
-goes half way first and on from there (``_toward``, at most ``_SPLITS`` halvings deep);
-the intermediate triangulations are proved like any other, and only the last one counts.
+A triangle turned over that no flip mends is most often a robot that crossed two thin
+triangles in one tick (robots in a row along a wall): the repair then goes half way first
+and on from there (``_toward``, at most ``_SPLITS`` halvings deep); the intermediate
+triangulations are proved like any other, and only the last one counts.
 
 The repair runs as a compiled kernel (:mod:`.delaunay_kernels`) that makes the same flips
 as the numpy path ``_repair``, kept as the reference (``DelaunayCache(compiled=False)``).
@@ -175,15 +175,17 @@ class DelaunayCache:
         return ok
 
     def _toward(self, old: np.ndarray, new: np.ndarray, splits: int) -> bool:
-        """Repair the triangulation proved for ``old`` (N, 2) into that of ``new``. A
-        triangle turned over that no flip mends is most often a robot that crossed two
-        thin triangles in one tick (robots along a wall); when that stops the repair before
-        any flip, go half way first, then on (at most ``splits`` halvings deep). Only the
-        last step's proof counts: the triangulation is proved for ``new`` or not at all."""
-        flips = self.flips
+        """Repair the triangulation held (proved for ``old`` (N, 2)) into that of ``new``.
+        A triangle turned over that no flip mends is most often a robot that crossed two
+        thin triangles in one tick (robots along a wall); when that stops the repair, go
+        half way first, then on (at most ``splits`` halvings deep), from the triangulation
+        as the failed attempt left it. Every attempt proves its result from scratch (its
+        first round tests every edge; flips keep the triangulation of the sphere
+        consistent), so it does not matter where an attempt starts, and only the last
+        attempt's proof counts: the triangulation is proved for ``new`` or not at all."""
         if self._attempt(new):
             return True
-        if splits == 0 or self.why != "turned over inside" or self.flips != flips:
+        if splits == 0 or self.why != "turned over inside":
             return False
         self.splits += 1
         mid = old + 0.5 * (new - old)
