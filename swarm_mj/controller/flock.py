@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarm_mj.controller import motion_kernels as mk
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.contact_stop import without_contacts
 from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
@@ -469,22 +470,75 @@ def robot_step(view: RobotView, mode: int, timer: float, p: MotionParams,
 class FlockController:
     """The motion controllers of all N robots, run together (the fast path).
 
-    Holds each robot's search state: ``mode`` (N,) int8 and ``timer`` (N,) s.
+    Holds each robot's search state: ``mode`` (N,) int8 and ``timer`` (N,) s. With
+    ``compiled`` (the default), :meth:`step` runs the kernels of
+    :mod:`swarm_mj.controller.motion_kernels` (all options but ``contact_stop``), which
+    give exactly what the numpy path (:meth:`step_numpy`) gives.
     """
 
     params: MotionParams
     n: int
+    compiled: bool = True  # the kernels of motion_kernels.py (False: the numpy path)
     mode: np.ndarray = field(init=False)
     timer: np.ndarray = field(init=False)
     patience: np.ndarray = field(init=False)
+    _columns: tuple = field(init=False, repr=False)
 
     def __post_init__(self):
         self.mode = np.full(self.n, HOME, dtype=np.int8)
         self.timer = np.zeros(self.n)
         self.patience = np.zeros(self.n)
+        self._columns = _sensor_columns(self.params)
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
         """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
+        if self.compiled and self.params.contact_stop <= 0.0:
+            return self.step_compiled(s)
+        return self.step_numpy(s)
+
+    def step_compiled(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`step` by the compiled kernels (``contact_stop`` off): the same results
+        as :meth:`step_numpy`, bit for bit."""
+        p, n = self.params, self.n
+        edges = np.ascontiguousarray(s.edges, dtype=np.int64).reshape(-1, 2)
+        if mk.sorted_distinct(edges, n):  # each connection gives its two rows in turn
+            pairs, eidx, both_ways = edges, _NO_INTS, True
+        else:
+            owner, other, eidx = directed_edges(edges, n)
+            pairs, both_ways = np.stack([owner, other], axis=1), False
+        poses = np.ascontiguousarray(s.poses, dtype=float)
+        yaw = poses[:, 2]
+        cos, sin = np.cos(yaw), np.sin(yaw)
+        bend = _bend_force(s, n, yaw, p)
+        calls = _NO_INTS if s.calls is None else np.ascontiguousarray(s.calls, dtype=np.int64)
+        drift = _NO_ROWS if s.drift is None else np.ascontiguousarray(s.drift, dtype=float)
+        travel = _NO_ROWS if s.travel is None else np.ascontiguousarray(s.travel, dtype=float)
+        force, world_force, driven, xs, ys, speeds = mk.commands(
+            poses, cos, sin, pairs, eidx, both_ways, _bools(s.linked), _bools(s.in_structure),
+            _bools(s.flags), calls, s.calls is not None,
+            _NO_ROWS if bend is None else bend, bend is not None, drift, s.drift is not None,
+            travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float),
+            p.springs == "delta", p.structure_ignores_free, p.structure_repulsion_only,
+            p.structure_L_rep, p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band,
+            p.gain, p.speed_max, p.call_drift, p.call_guidance, p.search == "beta",
+            p.search_speed)
+        err, back = mk.heading_errors(np.arctan2(ys, xs), driven)
+        along = np.cos(err)
+        front, right = self._columns
+        wheels, self.mode, self.timer, self.patience = mk.wheels_and_search(
+            driven, err, back, along, speeds, np.ascontiguousarray(s.ir, dtype=float),
+            _bools(s.requests), np.ascontiguousarray(self.mode, dtype=np.int8),
+            np.ascontiguousarray(self.timer, dtype=float),
+            np.ascontiguousarray(self.patience, dtype=float),
+            _NO_BOOLS if s.undamped is None else _bools(s.undamped), s.undamped is not None,
+            front, right, p.search == "alpha", p.control_period, p.wait_time, p.lost_time,
+            p.follow_timeout, p.leave_time, p.ir_range, p.drive.deadband, p.drive.turn_gain,
+            p.search_speed, p.search_turn_rate, p.follow_gain, p.follow_distance,
+            0.5 * p.drive.axle_track, p.drive.wheel_radius, p.drive.max_wheel_speed)
+        return wheels, world_force
+
+    def step_numpy(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`step` by numpy passes over the robots (the reference of the kernels)."""
         p, n = self.params, self.n
         owner, other, eidx = directed_edges(s.edges, n)
         yaw = s.poses[:, 2]
@@ -494,14 +548,9 @@ class FlockController:
         # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)
         force = np.stack([np.bincount(owner, terms[:, 0], minlength=n),
                           np.bincount(owner, terms[:, 1], minlength=n)], axis=-1)
-        if s.bend is not None and p.k_bend > 0.0 and len(s.bend):
-            who, row, weight = bend_rows(s.bend, n)
-            mid, par, chi = s.bend[row].T
-            rel_of = [to_robot_frame(s.poses[x, :2] - s.poses[who, :2], yaw[who])
-                      for x in (par, mid, chi)]
-            bt = bend_terms(*rel_of, weight, p.k_bend)
-            force = force + np.stack([np.bincount(who, bt[:, 0], minlength=n),
-                                      np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
+        bend = _bend_force(s, n, yaw, p)
+        if bend is not None:
+            force = force + bend
         centre_dir = _rotate_into(s.centre[None, :] - s.poses[:, :2], cos, sin)
         driven = spring_driven(s.in_structure, s.flags, p)
         drift = guide = None
@@ -551,3 +600,34 @@ class FlockController:
         who = owner[firsts]
         use = ~s.in_structure[who] & (key[firsts] < s.calls[who])
         return who[use], firsts[use]
+
+
+_NO_INTS = np.zeros(0, dtype=np.int64)
+_NO_BOOLS = np.zeros(0, dtype=bool)
+_NO_ROWS = np.zeros((0, 2))
+
+
+def _bools(a) -> np.ndarray:
+    """``a`` as a contiguous bool array (no copy when it is one)."""
+    return np.ascontiguousarray(a, dtype=bool)
+
+
+def _sensor_columns(p: MotionParams) -> tuple[np.ndarray, np.ndarray]:
+    """The int64 columns of the front and right sensors (``p.front``, ``p.right``)."""
+    return (np.flatnonzero(p.front).astype(np.int64),
+            np.flatnonzero(p.right).astype(np.int64))
+
+
+def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndarray | None:
+    """(N, 2) summed bend terms on every robot, robot frame (summed per robot in
+    :func:`~swarm_mj.controller.bending.bend_rows` order from 0.0), or None without
+    bending."""
+    if s.bend is None or not p.k_bend > 0.0 or not len(s.bend):
+        return None
+    who, row, weight = bend_rows(s.bend, n)
+    mid, par, chi = s.bend[row].T
+    rel_of = [to_robot_frame(s.poses[x, :2] - s.poses[who, :2], yaw[who])
+              for x in (par, mid, chi)]
+    bt = bend_terms(*rel_of, weight, p.k_bend)
+    return np.stack([np.bincount(who, bt[:, 0], minlength=n),
+                     np.bincount(who, bt[:, 1], minlength=n)], axis=-1)

@@ -1,0 +1,361 @@
+"""Compiled kernels of the motion controller's fast path (:meth:`FlockController.step`).
+
+They compute exactly (bit for bit) what the numpy path of :mod:`swarm_mj.controller.flock`
+computes: the same arithmetic on the same values in the same order, one loop over the
+directed connections (the springs, summed per robot in (owner, neighbour) order from 0.0,
+as ``np.bincount`` sums them) and loops over the robots instead of ~50 numpy passes. The
+transcendental functions whose numpy versions may differ from the C library's in the last
+bit (``np.arctan2``, ``np.cos``, ``np.sin``) stay in numpy, between the kernels;
+``np.hypot`` is the C library's ``hypot`` in both. numpy's ``maximum``, ``minimum`` and
+``clip`` are reproduced with their NaN and signed-zero rules (:func:`_maximum`,
+:func:`_minimum`, :func:`_clip`).
+
+Kernels (N robots, E connections, D = 2E directed rows):
+
+- :func:`sorted_distinct`: whether the connections are sorted distinct rows ``i < j``:
+  then the rows ``(j, i)``, ``(i, j)`` of each connection in turn visit every robot's
+  neighbours in increasing order, the order of
+  :func:`~swarm_mj.controller.flock.directed_edges`;
+- :func:`commands`: spring forces, call drift and guidance, and the velocity command of
+  every robot: the capped spring velocity of a spring-driven robot, else its HOME
+  velocity (the numpy path computes both for every robot and selects);
+- :func:`heading_errors`: the heading errors of ``velocity_to_unicycle`` from the angles;
+- :func:`wheels_and_search`: the search state machine, the unicycle commands and the wheel
+  speeds.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
+
+
+@numba.njit(cache=True)
+def _maximum(a, b):
+    """``np.maximum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
+    if a != a:
+        return a
+    if b != b:
+        return b
+    return a if a > b else b
+
+
+@numba.njit(cache=True)
+def _minimum(a, b):
+    """``np.minimum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
+    if a != a:
+        return a
+    if b != b:
+        return b
+    return a if a < b else b
+
+
+@numba.njit(cache=True)
+def _clip(x, lo, hi):
+    """``np.clip(x, lo, hi)`` of a float (NaN stays NaN; -0.0 stays -0.0 at lo = 0.0)."""
+    if x < lo:
+        x = lo
+    if x > hi:
+        x = hi
+    return x
+
+
+@numba.njit(cache=True)
+def sorted_distinct(edges, n):
+    """Whether ``edges`` (E, 2) int64 are sorted distinct rows ``i < j`` within ``0..n-1``
+    (the pruned Delaunay graph's connections, the usual case)."""
+    for e in range(edges.shape[0]):
+        a, b = edges[e, 0], edges[e, 1]
+        if a < 0 or a >= b or b >= n:
+            return False
+        if e > 0:
+            pa, pb = edges[e - 1, 0], edges[e - 1, 1]
+            if a < pa or (a == pa and b <= pb):
+                return False
+    return True
+
+
+@numba.njit(cache=True)
+def _rel(poses, cos, sin, i, j):
+    """Robot ``j``'s position in robot ``i``'s frame: ``_rotate_into`` of one row."""
+    dx = poses[j, 0] - poses[i, 0]
+    dy = poses[j, 1] - poses[i, 1]
+    c, s = cos[i], sin[i]
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+@numba.njit(cache=True)
+def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, calls, has_calls,
+             bend, has_bend, extra, has_extra, travel, has_travel, centre,
+             delta, ignores_free, repulsion_only, structure_L_rep, k_att, L_att, k_rep, L_rep,
+             cutoff, cutoff_band, gain, speed_max, call_drift, call_guidance, beta,
+             search_speed):
+    """Springs, drifts and the velocity command of every robot.
+
+    Args:
+        poses: (N, 3) x, y, yaw (m, rad); ``cos``, ``sin`` (N,) of the yaws.
+        pairs: (R, 2) int64: with ``both_ways``, the connections (sorted distinct rows
+            i < j, :func:`sorted_distinct`), each giving the rows (j, i) then (i, j); else
+            directed rows (owner, neighbour) sorted by owner
+            (:func:`~swarm_mj.controller.flock.directed_edges`), and ``eidx`` (R,) int64
+            their connections (unused with ``both_ways``).
+        linked: (E,) bool; inside, flags: (N,) bool.
+        calls: (N,) int64 call hop counts (used with ``has_calls``).
+        bend: (N, 2) summed bend terms, robot frame (used with ``has_bend``).
+        extra, travel: (N, 2) world-frame drift and travel velocities, m/s (used with
+            ``has_extra``, ``has_travel``).
+        centre: (2,) the flock centre, m. The rest: :class:`MotionParams` fields
+            (``delta``: springs = "delta"; ``beta``: search = "beta").
+
+    Returns:
+        ``(force (N, 2) robot frame, world_force (N, 2), driven (N,) bool, xs, ys,
+        speeds (N,))``: the velocity command (robot frame, m/s) of every robot and its
+        ``np.hypot``: the capped spring velocity of a driven robot, else its HOME velocity.
+    """
+    n = poses.shape[0]
+    force = np.zeros((n, 2))
+    L_struct = structure_L_rep if structure_L_rep > 0.0 else L_rep
+    # lowest calls among each robot's connections (the first of the lowest, in order)
+    seen = np.zeros(n, dtype=np.bool_)
+    best = np.zeros(n, dtype=np.int64)
+    best_of = np.zeros(n, dtype=np.int64)
+    rows = pairs.shape[0] * (2 if both_ways else 1)
+    for r in range(rows):
+        if both_ways:  # the rows (j, i) then (i, j) of connection (i, j)
+            e = r >> 1
+            if r & 1:
+                i, j = pairs[e, 0], pairs[e, 1]
+            else:
+                i, j = pairs[e, 1], pairs[e, 0]
+            lk = linked[e]
+        else:
+            i, j = pairs[r, 0], pairs[r, 1]
+            lk = linked[eidx[r]]
+        si = inside[i]
+        rx, ry = _rel(poses, cos, sin, i, j)
+        d = np.hypot(rx, ry)
+        both = si and inside[j]
+        att = both and lk
+        free_spring = (not both) and delta
+        if ignores_free:
+            free_spring = free_spring and not si
+        rep = (both and not lk) or free_spring
+        if repulsion_only:
+            rep = rep and not (both and not lk and d > L_struct)
+        k = k_att if att else (k_rep if rep else 0.0)
+        length = L_att if att else L_rep
+        if structure_L_rep > 0.0 and both and not lk:
+            length = structure_L_rep
+        if cutoff_band > 0.0 and not att:
+            k = k * _clip((cutoff - d) / cutoff_band, 0.0, 1.0)
+        if d > 0.0:
+            mag = k * (d - length) / d
+        else:
+            mag = 0.0
+        force[i, 0] += rx * mag
+        force[i, 1] += ry * mag
+        if has_calls:
+            key = calls[j]
+            if not seen[i] or key < best[i]:
+                seen[i] = True
+                best[i] = key
+                best_of[i] = j
+    has_low = np.zeros(n, dtype=np.bool_)
+    if has_calls:
+        for i in range(n):
+            has_low[i] = seen[i] and not inside[i] and best[i] < calls[i]
+    world_force = np.empty((n, 2))
+    driven = np.empty(n, dtype=np.bool_)
+    xs = np.empty(n)
+    ys = np.empty(n)
+    speeds = np.empty(n)
+    with_drift = (has_calls and call_drift > 0.0) or has_extra or has_travel
+    for i in range(n):
+        c, s = cos[i], sin[i]
+        fx, fy = force[i, 0], force[i, 1]
+        if has_bend:
+            fx = fx + bend[i, 0]
+            fy = fy + bend[i, 1]
+            force[i, 0], force[i, 1] = fx, fy
+        world_force[i, 0] = c * fx - s * fy
+        world_force[i, 1] = s * fx + c * fy
+        dr = (inside[i] or flags[i]) if beta else inside[i]
+        driven[i] = dr
+        if not dr:  # HOME (and LEAVE): towards the guide, the centre or the lowest call
+            if has_calls and call_guidance and has_low[i]:
+                gx, gy = _rel(poses, cos, sin, i, best_of[i])
+            else:
+                ex = centre[0] - poses[i, 0]
+                ey = centre[1] - poses[i, 1]
+                gx = c * ex + s * ey
+                gy = -s * ex + c * ey
+            norm = np.hypot(gx, gy)
+            q = search_speed / _maximum(norm, 1e-12)
+            if norm > 1e-9:
+                hx, hy = gx * q, gy * q
+            else:
+                hx, hy = 0.0, 0.0
+            xs[i], ys[i] = hx, hy
+            speeds[i] = np.hypot(hx, hy)
+            continue
+        # the drift: call drift, then the extra drift, then the travel
+        started = False
+        dx, dy = 0.0, 0.0
+        if has_calls and call_drift > 0.0:
+            started = True
+            if has_low[i]:
+                rx, ry = _rel(poses, cos, sin, i, best_of[i])
+                dist = np.hypot(rx, ry)
+                if dist > 0.0:
+                    q = call_drift / dist
+                    dx, dy = rx * q, ry * q
+        if has_extra:
+            tx = c * extra[i, 0] + s * extra[i, 1]
+            ty = -s * extra[i, 0] + c * extra[i, 1]
+            if started:
+                dx, dy = dx + tx, dy + ty
+            else:
+                dx, dy = tx, ty
+            started = True
+        if has_travel:
+            tx = c * travel[i, 0] + s * travel[i, 1]
+            ty = -s * travel[i, 0] + c * travel[i, 1]
+            if started:
+                dx, dy = dx + tx, dy + ty
+            else:
+                dx, dy = tx, ty
+        vx = gain * fx
+        vy = gain * fy
+        if with_drift:
+            vx = vx + dx
+            vy = vy + dy
+        speed = np.hypot(vx, vy)
+        if speed > speed_max:
+            cap = speed_max / _maximum(speed, 1e-300)
+            vx = vx * cap
+            vy = vy * cap
+            speed = np.hypot(vx, vy)
+        # (else cap = 1.0: vx * 1.0 == vx, and the speed is the same)
+        xs[i], ys[i] = vx, vy
+        speeds[i] = speed
+    return force, world_force, driven, xs, ys, speeds
+
+
+@numba.njit(cache=True)
+def heading_errors(angle, reverse):
+    """``velocity_to_unicycle``'s heading errors (M,) and ``backwards`` (M,) bool from the
+    command angles (M,) (``np.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command
+    behind the robot is followed backwards."""
+    m = angle.shape[0]
+    err = np.empty(m)
+    back = np.zeros(m, dtype=np.bool_)
+    half_pi = 0.5 * np.pi
+    for i in range(m):
+        a = angle[i]
+        if reverse[i] and abs(a) > half_pi:
+            back[i] = True
+            err[i] = a - np.copysign(np.pi, a)
+        else:
+            err[i] = a
+    return err, back
+
+
+@numba.njit(cache=True)
+def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, timer, patience,
+                      undamped, has_undamped, front_cols, right_cols, alpha, dt, wait_time,
+                      lost_time, follow_timeout, leave_time, ir_range, deadband, turn_gain,
+                      search_speed, turn, follow_gain, follow_distance, half_axle,
+                      wheel_radius, max_wheel_speed):
+    """The rest of :func:`~swarm_mj.controller.flock.behaviour` for N robots.
+
+    Args:
+        driven: (N,) bool; ``err``, ``back``, ``along`` (= ``np.cos(err)``), ``speeds``:
+            (N,), of the spring command of a driven robot, else of its HOME command
+            (:func:`commands`, :func:`heading_errors`).
+        ir: (N, 8) m; requests: (N,) bool; mode (N,) int8, timer, patience (N,) s.
+        undamped: (N,) bool (used with ``has_undamped``).
+        front_cols, right_cols: int64 sensor columns of ``MotionParams.front`` / ``right``.
+        The rest: :class:`MotionParams` fields (``turn`` = ``search_turn_rate``,
+        ``half_axle`` = half the axle track).
+
+    Returns:
+        ``(wheels (N, 2) rad/s, mode (N,) int8, timer (N,), patience (N,))``.
+    """
+    n = driven.shape[0]
+    wheels = np.empty((n, 2))
+    new_mode = np.empty(n, dtype=np.int8)
+    new_timer = np.empty(n)
+    new_patience = np.empty(n)
+    for i in range(n):
+        front_seen = False
+        for c in front_cols:
+            if ir[i, c] < ir_range:
+                front_seen = True
+        right_dist = np.inf
+        for c in right_cols:
+            right_dist = _minimum(right_dist, ir[i, c])
+        right_seen = right_dist < ir_range
+        # the search state machine
+        req = requests[i]
+        md = np.int64(mode[i])
+        tm = timer[i] + dt
+        if alpha and req:
+            md = WAIT
+            tm = 0.0
+        wait_over = md == WAIT and tm >= wait_time
+        if wait_over:
+            md = FOLLOW
+        start_follow = md == HOME and front_seen
+        if start_follow:
+            md = FOLLOW
+        if md == FOLLOW and (front_seen or right_seen or start_follow or wait_over):
+            tm = 0.0
+        if md == FOLLOW and tm >= lost_time:
+            md = HOME
+        pt = patience[i] + dt if (md == FOLLOW and not req) else 0.0
+        if follow_timeout > 0.0 and md == FOLLOW and pt >= follow_timeout:
+            md = LEAVE
+            tm = 0.0
+            pt = 0.0
+        if md == LEAVE and tm >= leave_time:
+            md = HOME
+        dr = driven[i]
+        if dr:
+            md = HOME
+            tm = 0.0
+            pt = 0.0
+        new_mode[i] = md
+        new_timer[i] = tm
+        new_patience[i] = pt
+        # the spring command (reverse allowed) or the HOME command (forwards)
+        if dr or md == HOME or md == LEAVE:
+            sp = speeds[i]
+            db = deadband
+            if dr and has_undamped and undamped[i]:
+                db = 0.0
+            if sp >= db:
+                v = -sp * along[i] if back[i] else sp * along[i]
+                w = turn_gain * err[i]
+            else:
+                v, w = 0.0, 0.0
+            if not dr:
+                w = _clip(w, -turn, turn)
+        elif md == FOLLOW:
+            if front_seen:
+                v, w = 0.0, turn
+            elif right_seen:
+                v = search_speed
+                w = _clip(follow_gain * (follow_distance - right_dist), -turn, turn)
+            else:
+                v, w = 0.5 * search_speed, -0.5 * turn
+        else:
+            v, w = 0.0, 0.0
+        left = (v - w * half_axle) / wheel_radius
+        right = (v + w * half_axle) / wheel_radius
+        peak = _maximum(abs(left), abs(right))
+        scale = max_wheel_speed / _maximum(peak, 1e-300) if peak > max_wheel_speed else 1.0
+        wheels[i, 0] = left * scale
+        wheels[i, 1] = right * scale
+    return wheels, new_mode, new_timer, new_patience
