@@ -55,10 +55,10 @@ from swarm_mj.shape import shape_metrics
 from swarm_mj.tick_edges import (
     NO_CALL,
     closing_pull_pairs,
-    flood_calls,
-    flood_flags,
+    floods,
     linked_edges,
-    motion_edges,
+    open_pairs_left,
+    spring_edges,
 )
 
 SEED_ROBOT = 0
@@ -147,6 +147,16 @@ class Trial:
         self._no_callers = 0  # ticks since a robot of the structure last recruited
         self._phenotype = "partial"
         self._half = np.zeros((0, 3), dtype=np.int64)
+        self._closing: np.ndarray | None = None  # (P,) bool, settled(): closing port types
+        # the config values every tick reads (a Section is built on each cfg.<section>)
+        self._cutoff = float(m.cutoff)
+        self._closing_pull = mo.closing_pull
+        self._spring_range = bool(mo.spring_range)
+        self._unfold_ticks = (int(round(UNFOLD_HOLD_S / w.control_period)) if mo.unfold
+                              else None)
+        self._home = mo.home
+        self._make_way_speed = float(mo.closing_make_way)
+        self._sends_calls = self.params.call_drift > 0.0 or self.params.call_guidance
         self.last_forces = np.zeros((self.n, 2))
         self.last_ir = np.zeros((self.n, 8))
         self.last_edges = np.zeros((0, 2), dtype=np.int64)
@@ -216,22 +226,17 @@ class Trial:
         open output port on a robot in the structure and an open input port on a robot
         outside it -- inside it, for a closing port type -- (or the structure is complete)."""
         g = self.growth
-        inside = g.in_structure()
         if len(self._half):
             return False  # a link is being made
         if self.faults.enabled and (self.faults.to_come or g.repair_pending()):
             return False  # a fault is still to come, or its repair is under way
-        live = ~g.silent[:, None]
-        # = np.any((g.out_state == OPEN) & inside[:, None] & live, axis=0), on the few rows
-        recruiters = np.any(g.out_state[inside & ~g.silent] == OPEN, axis=0)
-        acceptors = np.any((g.in_state == OPEN) & ~inside[:, None] & live, axis=0)
-        # a closing port type links two robots of the structure (swarm_mj.growth.closing)
-        closing = np.zeros(len(acceptors), dtype=bool)
-        closing[list(self.genome.closing)] = True
-        acceptors = np.where(
-            closing, np.any(g.in_state[inside & ~g.silent] == OPEN, axis=0),
-            acceptors & ~closing)
-        return self._phenotype == "match" or not bool(np.any(recruiters & acceptors))
+        if self._phenotype == "match":
+            return True
+        if self._closing is None:  # (P,) bool: the closing port types
+            self._closing = np.zeros(g.in_state.shape[1], dtype=bool)
+            self._closing[list(self.genome.closing)] = True
+        return not open_pairs_left(g.in_structure(), g.silent, g.in_state, g.out_state,
+                                   self._closing)
 
     def tick(self) -> TickInfo:
         """Advance one control period."""
@@ -239,8 +244,7 @@ class Trial:
         struck = strike(faults, self.sim_time, g, world) if faults.enabled else []
         poses = self.tracker.seen(self.sim_time, world.poses)
         ir = self.sensor_noise.ir(world.ir_ranges(), world.ir_range)
-        graph = pruned_delaunay(poses[:, :2], self.cfg.medium.cutoff,
-                                cache=self._triangulation)
+        graph = pruned_delaunay(poses[:, :2], self._cutoff, cache=self._triangulation)
         edges = np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2)
         g.step(graph, positions=poses[:, :2])
         links = g.links()
@@ -254,41 +258,37 @@ class Trial:
         silent = g.silent
         # flag and calls travel by radio: not through silent robots
         radio = edges[~(silent[edges[:, 0]] | silent[edges[:, 1]])] if faults.enabled else edges
-        self.flags = flood_flags(self.flags, radio, SEED_ROBOT)
         inside = g.in_structure()
-        callers = np.zeros(self.n, dtype=bool)  # inside, an open output port, not silent
-        members = np.flatnonzero(inside & ~silent)
-        callers[members[np.any(g.out_state[members] == OPEN, axis=1)]] = True
-        self.calls = flood_calls(self.calls, radio, callers)
+        # callers: inside, an open output port, not silent
+        self.flags, self.calls, callers = floods(self.flags, self.calls, radio, SEED_ROBOT,
+                                                 inside, silent, g.out_state)
         # a half-made link (the recruiter committed, its CONFIRM not yet through) holds
         # its two robots together like a link, so that the handshake can finish
         half = self._half = g.half_links()
         tied = np.concatenate([links, half]) if len(half) else links
-        if self.cfg.motion.closing_pull != "off" and self.genome.closing:
+        if self._closing_pull != "off" and self.genome.closing:
             tied = np.concatenate([tied, closing_pull_pairs(
-                edges, inside, g.in_state, g.out_state, self.genome,
-                self.cfg.motion.closing_pull)])
-        moving_inside = inside.copy()
-        moving_inside[half[:, 1]] = True
-        if self.cfg.motion.spring_range:  # every pair within D (connection memory moot)
-            near = pairs_in_range(poses[:, :2], self.cfg.medium.cutoff)
+                edges, inside, g.in_state, g.out_state, self.genome, self._closing_pull)])
+        moving_inside = inside  # (read only from here on)
+        if len(half):
+            moving_inside = inside.copy()
+            moving_inside[half[:, 1]] = True
+        if self._spring_range:  # every pair within D (connection memory moot)
+            near = pairs_in_range(poses[:, :2], self._cutoff)
         elif self.memory is not None:
-            near = self.memory.update(edges, poses[:, :2], self.cfg.medium.cutoff,
-                                      self.step_index)
+            near = self.memory.update(edges, poses[:, :2], self._cutoff, self.step_index)
         else:
             near = edges
-        springs = motion_edges(near, tied)
+        springs, linked = spring_edges(near, tied, self.n)
         # motion.unfold: once no robot has recruited for UNFOLD_HOLD_S (the camera reports
         # no recruiter), the structure drives without deadband and bending (docs/settling.md)
         self._no_callers = 0 if callers.any() else self._no_callers + 1
-        unfolding = (self.cfg.motion.unfold and self._no_callers
-                     >= int(round(UNFOLD_HOLD_S / self.cfg.world.control_period)))
+        unfolding = self._unfold_ticks is not None and self._no_callers >= self._unfold_ticks
         sensing = Sensing(
-            poses=poses, edges=springs, linked=linked_edges(springs, tied, self.n),
+            poses=poses, edges=springs, linked=linked,
             in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
             flags=self.flags, centre=self._centre(poses, inside, callers),
-            calls=self.calls if self.params.call_drift > 0.0 or self.params.call_guidance
-            else None,
+            calls=self.calls if self._sends_calls else None,
             bend=chain_triples(links) if self.params.k_bend > 0.0 and not unfolding else None,
             drift=self._make_way(poses, edges, inside),
             travel=None if self.loco is None else self.loco.step(
@@ -313,7 +313,7 @@ class Trial:
     def _make_way(self, poses: np.ndarray, edges: np.ndarray, inside: np.ndarray):
         """(N, 2) world-frame drifts of ``motion.closing_make_way``, or None when off
         (:mod:`swarm_mj.controller.closing_motion`)."""
-        speed = self.cfg.motion.closing_make_way
+        speed = self._make_way_speed
         if speed <= 0.0 or not self.genome.closing:
             return None
         g = self.growth
@@ -346,7 +346,7 @@ class Trial:
         of those recruiting on the first port type (a creature's body tip), else as
         ``"recruiters"``."""
         f = self.faults
-        home = self.cfg.motion.home
+        home = self._home
         if home == "recruiters" and callers.any():
             return poses[callers, :2].mean(axis=0)
         if home == "body":  # the robots recruiting on the first port type (the body's tip)

@@ -1,7 +1,11 @@
 """What each tick derives from the connections (the pruned Delaunay graph's edges) and the
 links, between the growth and the motion controller: the pairs that carry springs, the
 connections between linked robots, the closing links' pulls, and the one-hop floods of the
-structure flag and the recruiters' call. Pure numpy; no MuJoCo.
+structure flag and the recruiters' call, and whether a port type can still make a link.
+No MuJoCo. :func:`spring_edges`, :func:`floods` and :func:`open_pairs_left` run the
+compiled kernels of :mod:`swarm_mj.tick_kernels`; the numpy functions they stand for
+(:func:`motion_edges` with :func:`linked_edges`; :func:`flood_flags`, :func:`callers_of`
+and :func:`flood_calls`; :func:`open_pairs_left_numpy`) stay beside them as references.
 
 Conventions: ``edges`` (E, 2) int rows i < j, sorted (``Graph.edges``); ``links`` (L, 3)
 int rows ``(parent, child, port)`` (``Growth.links``); N robots.
@@ -11,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import tick_kernels
 from swarm_mj.growth import OPEN
 from swarm_mj.growth.neighbourhood import unique_pairs
 
@@ -99,3 +104,66 @@ def flood_calls(calls: np.ndarray, edges: np.ndarray, callers: np.ndarray) -> np
     new = np.minimum(new, NO_CALL)
     new[callers] = 0
     return new
+
+
+def callers_of(inside: np.ndarray, silent: np.ndarray, out_state: np.ndarray) -> np.ndarray:
+    """(N,) bool: the robots that call: in the structure (``inside`` (N,) bool), not
+    ``silent`` (N,) bool, with an open output port (``out_state`` (N, P))."""
+    callers = np.zeros(len(inside), dtype=bool)
+    members = np.flatnonzero(inside & ~silent)
+    callers[members[np.any(out_state[members] == OPEN, axis=1)]] = True
+    return callers
+
+
+def floods(flags: np.ndarray, calls: np.ndarray, radio: np.ndarray, seed: int,
+           inside: np.ndarray, silent: np.ndarray,
+           out_state: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(flood_flags(flags, radio, seed), flood_calls(calls, radio, callers), callers)``
+    with ``callers = callers_of(inside, silent, out_state)``, by one kernel. ``flags``,
+    ``inside``, ``silent`` (N,) bool, ``calls`` (N,) int, ``radio`` (E, 2) int."""
+    return tick_kernels.floods(
+        np.ascontiguousarray(flags, dtype=bool), np.ascontiguousarray(calls, dtype=np.int64),
+        np.ascontiguousarray(radio, dtype=np.int64).reshape(-1, 2), int(seed),
+        np.ascontiguousarray(inside, dtype=bool), np.ascontiguousarray(silent, dtype=bool),
+        np.ascontiguousarray(out_state, dtype=np.int8), OPEN, NO_CALL)
+
+
+def spring_edges(near: np.ndarray, tied: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(pairs, linked)``: ``pairs = motion_edges(near, tied)`` and
+    ``linked_edges(pairs, tied, n)``, by one merge in a kernel when ``near`` (E, 2) are
+    sorted distinct int64 rows i < j (the graph's connections) and ``tied`` (K, 3) is not
+    empty, else by those two functions."""
+    if len(tied) and isinstance(near, np.ndarray) and near.dtype == np.int64 \
+            and near.ndim == 2 and near.shape[1] == 2:
+        ok, pairs, linked = tick_kernels.spring_pairs(
+            np.ascontiguousarray(near), np.ascontiguousarray(tied, dtype=np.int64))
+        if ok:
+            return pairs, linked
+    pairs = motion_edges(near, tied)
+    return pairs, linked_edges(pairs, tied, n)
+
+
+def open_pairs_left_numpy(inside: np.ndarray, silent: np.ndarray, in_state: np.ndarray,
+                          out_state: np.ndarray, closing: np.ndarray) -> bool:
+    """Whether some port type has an open output port on a live robot in the structure
+    (``inside``, ``silent`` (N,) bool; ``in_state``, ``out_state`` (N, P)) and an open
+    input port on a live robot outside it -- inside it, for a closing port type
+    (``closing`` (P,) bool): a link can still be made."""
+    live = ~silent[:, None]
+    # = np.any((out_state == OPEN) & inside[:, None] & live, axis=0), on the few rows
+    recruiters = np.any(out_state[inside & ~silent] == OPEN, axis=0)
+    acceptors = np.any((in_state == OPEN) & ~inside[:, None] & live, axis=0)
+    # a closing port type links two robots of the structure (swarm_mj.growth.closing)
+    acceptors = np.where(
+        closing, np.any(in_state[inside & ~silent] == OPEN, axis=0), acceptors & ~closing)
+    return bool(np.any(recruiters & acceptors))
+
+
+def open_pairs_left(inside: np.ndarray, silent: np.ndarray, in_state: np.ndarray,
+                    out_state: np.ndarray, closing: np.ndarray) -> bool:
+    """:func:`open_pairs_left_numpy` by a kernel (the same answer)."""
+    return bool(tick_kernels.open_pairs_left(
+        np.ascontiguousarray(inside, dtype=bool), np.ascontiguousarray(silent, dtype=bool),
+        np.ascontiguousarray(in_state, dtype=np.int8),
+        np.ascontiguousarray(out_state, dtype=np.int8),
+        np.ascontiguousarray(closing, dtype=bool), OPEN))

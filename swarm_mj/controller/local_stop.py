@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import tick_kernels
+
 _MIX1 = np.uint64(0x9E3779B97F4A7C15)
 _MIX2 = np.uint64(0xC2B2AE3D27D4EB4F)
 
@@ -94,9 +96,11 @@ class LocalStop:
         near: only connections shorter than this count as its neighbourhood, m.
     """
 
-    def __init__(self, n: int, hold_ticks: int, max_move: float, near: float = np.inf):
+    def __init__(self, n: int, hold_ticks: int, max_move: float, near: float = np.inf,
+                 compiled: bool = True):
         self.n, self.hold, self.max_move = int(n), max(1, int(hold_ticks)), float(max_move)
         self.near = float(near)
+        self.compiled = compiled  # update by the kernel of swarm_mj.tick_kernels
         self.quiet = np.zeros(self.n, dtype=np.int64)  # (N,) consecutive quiet ticks
         self._track: np.ndarray | None = None  # (hold + 1, N, 2) m, own recent positions
         self._ticks = 0
@@ -113,6 +117,28 @@ class LocalStop:
             in_state, out_state: (N, P) port states.
             positions: (N, 2) m, the robots' positions after this tick's motion.
         """
+        if not self.compiled:
+            return self.update_numpy(edges, links, in_state, out_state, positions)
+        n = self.n
+        pos = np.ascontiguousarray(positions, dtype=float)
+        e = np.ascontiguousarray(edges, dtype=np.int64).reshape(-1, 2)
+        lk = np.ascontiguousarray(links, dtype=np.int64).reshape(-1, 3)
+        ins, outs = np.ascontiguousarray(in_state), np.ascontiguousarray(out_state)
+        has_last = self._last is not None
+        if not has_last:
+            self._last = (np.zeros((n, 3), dtype=np.uint64), np.zeros((n, 3), dtype=np.uint64),
+                          np.zeros_like(ins), np.zeros_like(outs))
+            self._track = np.repeat(pos[None], self.hold + 1, axis=0)
+        self._ticks += 1
+        near2, move2 = self.near * self.near, self.max_move * self.max_move
+        return tick_kernels.local_stop_update(
+            e, lk, ins, outs, pos, near2 * (1.0 - 1e-9), near2 * (1.0 + 1e-9), self.near,
+            *self._last, has_last, self._track, self._ticks, self.hold,
+            move2 * (1.0 - 1e-9), move2 * (1.0 + 1e-9), self.max_move, self.quiet)
+
+    def update_numpy(self, edges: np.ndarray, links: np.ndarray, in_state: np.ndarray,
+                     out_state: np.ndarray, positions: np.ndarray) -> np.ndarray:
+        """:meth:`update` by numpy passes (the reference of the kernel)."""
         n = self.n
         pos = np.asarray(positions, dtype=float)
         e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)

@@ -1,0 +1,247 @@
+"""Compiled kernels of the tick's bookkeeping (:meth:`swarm_mj.simulation.Trial.tick`):
+the floods of the structure flag and the recruiters' call, the spring pairs and their
+linked flags, the settled test and the robot-local stop. Each gives exactly what the numpy
+function it stands for gives (:mod:`swarm_mj.tick_edges`, ``Trial.settled``,
+:meth:`~swarm_mj.controller.local_stop.LocalStop.update_numpy`); the numpy versions stay as
+the references (``tests/controller/test_tick_kernels.py``).
+
+Conventions as in :mod:`swarm_mj.tick_edges`: ``edges`` (E, 2) int64 rows i < j;
+``links`` (L, 3) int64 rows ``(parent, child, port)``; N robots; P ports.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+_MIX1 = np.uint64(0x9E3779B97F4A7C15)
+_MIX2 = np.uint64(0xC2B2AE3D27D4EB4F)
+_ONE = np.uint64(1)
+_S29 = np.uint64(29)
+_S31 = np.uint64(31)
+
+
+@numba.njit(cache=True)
+def floods(flags, calls, radio, seed, inside, silent, out_state, open_code, no_call):
+    """One hop of the flag and of the call, and who calls.
+
+    ``flood_flags(flags, radio, seed)``, the callers (inside, not silent, an open output
+    port) and ``flood_calls(calls, radio, callers)``. ``flood_flags``'s
+    ``new[edges[:, 0]] |= flags[edges[:, 1]]`` is buffered: of the rows that share an
+    index, the last one's value is the one kept, as here.
+
+    Args:
+        flags: (N,) bool; calls: (N,) int64; radio: (E, 2) int64; seed: the seed robot.
+        inside, silent: (N,) bool; out_state: (N, P) int8; ``open_code``: OPEN.
+
+    Returns:
+        ``(flags (N,) bool, calls (N,) int64, callers (N,) bool)``.
+    """
+    n = flags.shape[0]
+    m = radio.shape[0]
+    new = np.zeros(n, dtype=np.bool_)
+    new[seed] = True
+    last = np.full(n, -1, dtype=np.int64)  # the last row that writes each robot
+    for e in range(m):
+        last[radio[e, 0]] = radio[e, 1]
+    for i in range(n):
+        if last[i] >= 0:
+            new[i] = new[i] or flags[last[i]]
+    last[:] = -1
+    for e in range(m):
+        last[radio[e, 1]] = radio[e, 0]
+    for i in range(n):
+        if last[i] >= 0:
+            new[i] = new[i] or flags[last[i]]
+    callers = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        if inside[i] and not silent[i]:
+            for k in range(out_state.shape[1]):
+                if out_state[i, k] == open_code:
+                    callers[i] = True
+                    break
+    hops = np.full(n, no_call, dtype=np.int64)
+    for e in range(m):
+        a, b = radio[e, 0], radio[e, 1]
+        hops[a] = min(hops[a], calls[b] + 1)
+    for e in range(m):
+        a, b = radio[e, 0], radio[e, 1]
+        hops[b] = min(hops[b], calls[a] + 1)
+    for i in range(n):
+        hops[i] = min(hops[i], no_call)
+        if callers[i]:
+            hops[i] = 0
+    return new, hops, callers
+
+
+@numba.njit(cache=True)
+def spring_pairs(near, tied):
+    """``(ok, pairs (M, 2) int64, linked (M,) bool)``: ``motion_edges(near, tied)`` and
+    ``linked_edges(pairs, tied, n)`` in one merge.
+
+    ``ok`` is False (and the rest empty) unless ``near`` (E, 2) are sorted distinct rows
+    ``0 <= i < j`` and ``tied`` (K, 3) is not empty: the pairs are then ``near`` with the
+    tied pairs ``(min, max)`` that are not among them inserted in order, and ``linked``
+    says which pairs are tied.
+    """
+    e_n = near.shape[0]
+    k_n = tied.shape[0]
+    if k_n == 0:
+        return False, np.zeros((0, 2), dtype=np.int64), np.zeros(0, dtype=np.bool_)
+    for e in range(e_n):
+        a, b = near[e, 0], near[e, 1]
+        bad = a < 0 or a >= b
+        if e > 0:
+            pa, pb = near[e - 1, 0], near[e - 1, 1]
+            bad = bad or a < pa or (a == pa and b <= pb)
+        if bad:
+            return False, np.zeros((0, 2), dtype=np.int64), np.zeros(0, dtype=np.bool_)
+    lo = np.empty(k_n, dtype=np.int64)
+    hi = np.empty(k_n, dtype=np.int64)
+    for k in range(k_n):
+        a, b = tied[k, 0], tied[k, 1]
+        if a < 0 or b < 0:
+            return False, np.zeros((0, 2), dtype=np.int64), np.zeros(0, dtype=np.bool_)
+        lo[k], hi[k] = min(a, b), max(a, b)
+    order = np.argsort(lo * (np.max(hi) + 1) + hi)
+    out = np.empty((e_n + k_n, 2), dtype=np.int64)
+    linked = np.zeros(e_n + k_n, dtype=np.bool_)
+    m = 0
+    e = 0
+    a, b = np.int64(0), np.int64(0)
+    prev_a, prev_b = np.int64(-1), np.int64(-1)
+    for t in range(k_n + 1):
+        if t < k_n:
+            a, b = lo[order[t]], hi[order[t]]
+            if a == prev_a and b == prev_b:
+                continue  # the same tied pair again
+            prev_a, prev_b = a, b
+        # copy the connections before (a, b); all of them after the last tied pair
+        while e < e_n and (t == k_n or near[e, 0] < a or (near[e, 0] == a and near[e, 1] < b)):
+            out[m, 0], out[m, 1] = near[e, 0], near[e, 1]
+            m += 1
+            e += 1
+        if t == k_n:
+            break
+        out[m, 0], out[m, 1] = a, b
+        linked[m] = True
+        m += 1
+        if e < e_n and near[e, 0] == a and near[e, 1] == b:
+            e += 1  # a tied pair over a connection: once
+    return True, out[:m].copy(), linked[:m].copy()
+
+
+@numba.njit(cache=True)
+def open_pairs_left(inside, silent, in_state, out_state, closing, open_code):
+    """``np.any(recruiters & acceptors)`` of ``Trial.settled``: some port type has an open
+    output port on a live robot in the structure and an open input port on a live robot
+    outside it (inside it, for a closing port type: ``closing`` (P,) bool)."""
+    n, p = out_state.shape[0], out_state.shape[1]
+    recruit = np.zeros(p, dtype=np.bool_)
+    accept = np.zeros(p, dtype=np.bool_)
+    for i in range(n):
+        if silent[i]:
+            continue
+        for k in range(p):
+            if inside[i] and out_state[i, k] == open_code:
+                recruit[k] = True
+            if in_state[i, k] == open_code and inside[i] == closing[k]:
+                accept[k] = True
+    for k in range(p):
+        if recruit[k] and accept[k]:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def _mix(x, m):
+    """``local_stop._mix`` of one non-negative int: splitmix64's finaliser."""
+    z = (np.uint64(x) + _ONE) * m
+    z ^= z >> _S31
+    z *= _MIX2
+    z ^= z >> _S29
+    return z
+
+
+@numba.njit(cache=True)
+def _shorter(dx, dy, lo2, hi2, limit):
+    """``local_stop.shorter_than`` of one vector: ``np.hypot(dx, dy) < limit``, decided by
+    the squared length outside ``[lo2, hi2]`` (``limit ** 2`` times ``1 -+ 1e-9``)."""
+    q = dx * dx + dy * dy
+    if q < lo2:
+        return True
+    if q > hi2:
+        return False
+    return np.hypot(dx, dy) < limit  # also NaN and overflow
+
+
+@numba.njit(cache=True)
+def local_stop_update(edges, links, in_state, out_state, pos, near_lo2, near_hi2, near,
+                      last_nbrs, last_mine, last_in, last_out, has_last, track, ticks, hold,
+                      move_lo2, move_hi2, max_move, quiet):
+    """One tick of :meth:`~swarm_mj.controller.local_stop.LocalStop.update`, in place.
+
+    Args:
+        edges: (E, 2) int64; links: (L, 3) int64; in_state, out_state: (N, P) int8;
+            pos: (N, 2) m.
+        near_lo2, near_hi2, near: the thresholds of ``shorter_than(..., near)``.
+        last_nbrs, last_mine: (N, 3) uint64, last_in, last_out (N, P) int8: last tick's
+            signatures and ports, overwritten with this tick's; ``has_last``: there was a
+            last tick (else every robot changed).
+        track: (hold + 1, N, 2) ring of positions; ``ticks``: this tick's count (>= 1).
+        move_lo2, move_hi2, max_move: the thresholds of ``shorter_than(..., max_move)``.
+        quiet: (N,) int64 quiet ticks, updated.
+
+    Returns:
+        (N,) bool: the robots that are done.
+    """
+    n = pos.shape[0]
+    nbrs = np.zeros((n, 3), dtype=np.uint64)
+    for e in range(edges.shape[0]):
+        a, b = edges[e, 0], edges[e, 1]
+        if not _shorter(pos[a, 0] - pos[b, 0], pos[a, 1] - pos[b, 1], near_lo2, near_hi2,
+                        near):
+            continue
+        nbrs[a, 0] += _ONE
+        nbrs[a, 1] += _mix(b, _MIX1)
+        nbrs[a, 2] += _mix(b, _MIX2)
+        nbrs[b, 0] += _ONE
+        nbrs[b, 1] += _mix(a, _MIX1)
+        nbrs[b, 2] += _mix(a, _MIX2)
+    mine = np.zeros((n, 3), dtype=np.uint64)
+    p2 = 2 * max(1, in_state.shape[1])
+    for r in range(links.shape[0]):
+        a, b, k = links[r, 0], links[r, 1], links[r, 2]
+        x = b * p2 + 2 * k
+        mine[a, 0] += _ONE
+        mine[a, 1] += _mix(x, _MIX1)
+        mine[a, 2] += _mix(x, _MIX2)
+        x = a * p2 + 2 * k + 1
+        mine[b, 0] += _ONE
+        mine[b, 1] += _mix(x, _MIX1)
+        mine[b, 2] += _mix(x, _MIX2)
+    slot = ticks % (hold + 1)
+    then_slot = (ticks - hold) % (hold + 1)
+    done = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        changed = not has_last
+        for c in range(3):
+            if nbrs[i, c] != last_nbrs[i, c] or mine[i, c] != last_mine[i, c]:
+                changed = True
+            last_nbrs[i, c] = nbrs[i, c]
+            last_mine[i, c] = mine[i, c]
+        for c in range(in_state.shape[1]):
+            if in_state[i, c] != last_in[i, c]:
+                changed = True
+            last_in[i, c] = in_state[i, c]
+        for c in range(out_state.shape[1]):
+            if out_state[i, c] != last_out[i, c]:
+                changed = True
+            last_out[i, c] = out_state[i, c]
+        track[slot, i, 0] = pos[i, 0]
+        track[slot, i, 1] = pos[i, 1]
+        still = _shorter(pos[i, 0] - track[then_slot, i, 0], pos[i, 1] - track[then_slot, i, 1],
+                         move_lo2, move_hi2, max_move)
+        quiet[i] = 0 if changed else quiet[i] + 1
+        done[i] = quiet[i] >= hold and still
+    return done
