@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swarm_mj import __version__
+from swarm_mj import __version__, tick_kernels
 from swarm_mj.config import ExperimentConfig
 from swarm_mj.controller import DriveParams, FlockController, MotionParams, Sensing
 from swarm_mj.controller.bending import chain_triples
@@ -360,6 +360,8 @@ class Trial:
             return poses[alive, :2].mean(axis=0) if alive.any() else poses[:, :2].mean(axis=0)
         if f.remove_dead and f.dead.any():
             return poses[~f.dead, :2].mean(axis=0) if not f.dead.all() else np.zeros(2)
+        if len(poses) and poses.dtype == np.float64:  # = poses[:, :2].mean(axis=0)
+            return tick_kernels.mean_xy(poses)
         return poses[:, :2].mean(axis=0)
 
     def shape(self) -> dict:

@@ -1,7 +1,8 @@
 """Compiled kernels of the tick's bookkeeping (:meth:`swarm_mj.simulation.Trial.tick`):
 the floods of the structure flag and the recruiters' call, the spring pairs and their
-linked flags, the settled test and the robot-local stop. Each gives exactly what the numpy
-function it stands for gives (:mod:`swarm_mj.tick_edges`, ``Trial.settled``,
+linked flags, the settled test, the flock's centre and the robot-local stop. Each gives
+exactly what the numpy function it stands for gives (:mod:`swarm_mj.tick_edges`,
+``Trial.settled`` and ``Trial._centre``,
 :meth:`~swarm_mj.controller.local_stop.LocalStop.update_numpy`); the numpy versions stay as
 the references (``tests/controller/test_tick_kernels.py``).
 
@@ -151,6 +152,20 @@ def open_pairs_left(inside, silent, in_state, out_state, closing, open_code):
         if recruit[k] and accept[k]:
             return True
     return False
+
+
+@numba.njit(cache=True)
+def mean_xy(poses):
+    """``poses[:, :2].mean(axis=0)`` (2,) of poses (N, 3), N >= 1: numpy's reduction over
+    the rows is a plain running sum from 0.0 (not pairwise), then a division by N."""
+    sx, sy = 0.0, 0.0
+    for i in range(poses.shape[0]):
+        sx += poses[i, 0]
+        sy += poses[i, 1]
+    out = np.empty(2)
+    out[0] = sx / poses.shape[0]
+    out[1] = sy / poses.shape[0]
+    return out
 
 
 @numba.njit(cache=True)

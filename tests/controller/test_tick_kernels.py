@@ -19,6 +19,7 @@ from swarm_mj.tick_edges import (
     open_pairs_left_numpy,
     spring_edges,
 )
+from swarm_mj.tick_kernels import mean_xy
 
 
 def random_edges(rng, n, sorted_distinct=True):
@@ -127,3 +128,12 @@ def test_local_stop_kernel_equals_the_numpy_update(seed):
                 assert x.dtype == y.dtype and np.array_equal(x, y)
             done_any |= bool(da.any())
         assert done_any or n == 0
+
+
+def test_mean_xy_equals_numpy_mean_over_the_rows():
+    rng = np.random.default_rng(7)
+    for n in (1, 2, 7, 9, 100, 1000, 4099):
+        poses = rng.normal(0, 1, (n, 3)) * rng.uniform(0.01, 100) + rng.uniform(-50, 50)
+        assert np.array_equal(mean_xy(poses), poses[:, :2].mean(axis=0))
+        view = np.column_stack([poses, poses])[:, 1:4]  # a strided view, as world.poses is not
+        assert np.array_equal(mean_xy(view), view[:, :2].mean(axis=0))
