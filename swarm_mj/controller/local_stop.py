@@ -94,13 +94,15 @@ class LocalStop:
         hold_ticks: quiet ticks after which a robot is done (>= 1).
         max_move: how far a quiet robot may drift from where its quiet period began, m.
         near: only connections shorter than this count as its neighbourhood, m.
+        compiled: :meth:`update` runs the kernel ``tick_kernels.local_stop_update``
+            (False: :meth:`update_numpy`, its reference; the same results).
     """
 
     def __init__(self, n: int, hold_ticks: int, max_move: float, near: float = np.inf,
                  compiled: bool = True):
         self.n, self.hold, self.max_move = int(n), max(1, int(hold_ticks)), float(max_move)
         self.near = float(near)
-        self.compiled = compiled  # update by the kernel of swarm_mj.tick_kernels
+        self.compiled = bool(compiled)
         self.quiet = np.zeros(self.n, dtype=np.int64)  # (N,) consecutive quiet ticks
         self._track: np.ndarray | None = None  # (hold + 1, N, 2) m, own recent positions
         self._ticks = 0
