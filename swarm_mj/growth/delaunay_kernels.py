@@ -115,6 +115,18 @@ def _orient(x, y, a, b, c):
 
 
 @numba.njit(cache=True)
+def _classify(t, x, y, tf, n, tol_o, real, o_tri, inv) -> bool:
+    """Triangle ``t``: whether it is real (no vertex at infinity, ``n``), its orientation
+    and whether it is turned over, into ``real``, ``o_tri``, ``inv``; True if it is real
+    and flat (``|orientation| <= tol_o``)."""
+    a, b, c = tf[3 * t], tf[3 * t + 1], tf[3 * t + 2]
+    real[t] = a != n and b != n and c != n
+    o_tri[t] = _orient(x, y, a, b, c)
+    inv[t] = real[t] and o_tri[t] < 0.0
+    return real[t] and abs(o_tri[t]) <= tol_o
+
+
+@numba.njit(cache=True)
 def _hull_ok(x, y, tf, nf, n, real, o_tri) -> int:
     """The last two checks of a repair: ``_hull_turns_once`` (else 5, "hull") and
     ``_covers_hull`` (else 6, "area"); 0 when both hold."""
@@ -206,12 +218,8 @@ def repair(pts, tri, nbr, opp, n, tol, max_rounds):
     inv = np.empty(nt, dtype=np.bool_)
     flat = False
     for t in range(nt):
-        a, b, c = tf[3 * t], tf[3 * t + 1], tf[3 * t + 2]
-        real[t] = a != n and b != n and c != n
-        o_tri[t] = _orient(x, y, a, b, c)
-        if real[t] and abs(o_tri[t]) <= tol_o:
+        if _classify(t, x, y, tf, n, tol_o, real, o_tri, inv):
             flat = True
-        inv[t] = real[t] and o_tri[t] < 0.0
     if flat:
         return 1, 0, 0
     sl = np.empty(ns, dtype=np.int64)
@@ -354,12 +362,8 @@ def repair(pts, tri, nbr, opp, n, tol, max_rounds):
         for k in range(kc):
             if go[k]:
                 for t in (group[k, 0], group[k, 1]):
-                    a, b, c = tf[3 * t], tf[3 * t + 1], tf[3 * t + 2]
-                    real[t] = a != n and b != n and c != n
-                    o_tri[t] = _orient(x, y, a, b, c)
-                    if real[t] and abs(o_tri[t]) <= tol_o:
+                    if _classify(t, x, y, tf, n, tol_o, real, o_tri, inv):
                         flat = True
-                    inv[t] = real[t] and o_tri[t] < 0.0
         if flat:
             return 1, rounds, flips
         # next round: every edge of the triangles touched, and the waiting ones, in order
