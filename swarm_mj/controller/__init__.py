@@ -12,11 +12,9 @@ from swarm_mj.controller.flock import (
     WAIT,
     FlockController,
     MotionParams,
-    RobotView,
     Sensing,
-    robot_step,
-    robot_view,
 )
+from swarm_mj.controller.one_robot import RobotView, robot_step, robot_view
 
 __all__ = [
     "DriveParams", "FlockController", "MotionParams", "RobotView", "Sensing", "robot_step",

@@ -24,10 +24,26 @@ or pending). Every reply is idempotent: j answers a repeated ACCEPT from its rec
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
+from swarm_mj.growth.agents import (
+    ABORT,
+    ACCEPT,
+    ACCEPTOR,
+    CONFIRM,
+    GRAD,
+    NOT_HANDSHAKE,
+    RECRUITER,
+    REFUSE,
+    REQUEST,
+    RESOLUTIONS,
+    AgentLinks,
+    AgentView,
+    Pending,
+    StepReport,
+    child_grad,
+)
+from swarm_mj.growth.checks import GrowthChecks
 from swarm_mj.growth.closing import ClosingPorts
 from swarm_mj.growth.genome import Genome
 from swarm_mj.growth.medium import Medium, Message
@@ -40,7 +56,6 @@ from swarm_mj.growth.ports import (
     OPEN,
     RECRUITING,
     STATE_NAMES,
-    UNDEFINED,
     gradient_name,
 )
 from swarm_mj.growth.recruit_order import (
@@ -54,75 +69,8 @@ from swarm_mj.growth.recruit_order import (
 )
 from swarm_mj.growth.repair import BEAT, IN, RELEASE, Repair
 
-REQUEST, ACCEPT, REFUSE, CONFIRM, ABORT, GRAD = (
-    "REQUEST", "ACCEPT", "REFUSE", "CONFIRM", "ABORT", "GRAD")
-_RESOLUTIONS = (ACCEPT, REFUSE, CONFIRM, ABORT)
-_NOT_HANDSHAKE = (GRAD, BEAT, RELEASE)
-RECRUITER, ACCEPTOR = "recruiter", "acceptor"
 
-
-@dataclass
-class Pending:
-    """A handshake in progress: this agent's role, its peer, the port and request id."""
-
-    role: str
-    peer: int
-    port: int
-    rid: int
-    since: int  # step it started
-    last_tx: int  # step of the last (re)transmission
-
-
-@dataclass
-class AgentLinks:
-    """The protocol state of one agent (its own memory; nobody else reads it)."""
-
-    in_links: list[tuple[int, int, int]] = field(default_factory=list)  # (parent, port, rid)
-    out_links: list[tuple[int, int, int]] = field(default_factory=list)  # (child, port, rid)
-    pending: Pending | None = None
-    next_rid: int = 1
-    last_rid_from: dict[int, int] = field(default_factory=dict)  # sender -> last request id
-    refused_until: dict[int, int] = field(default_factory=dict)  # neighbour -> step
-    rr_last: dict[int, int] = field(default_factory=dict)  # port -> last neighbour asked
-    port_rr: int = 0  # next port to try first
-
-    def linked_with(self, k: int) -> bool:
-        return any(c == k for c, _, _ in self.out_links) or any(
-            p == k for p, _, _ in self.in_links)
-
-    def as_tuple(self) -> tuple:
-        pend = None if self.pending is None else tuple(vars(self.pending).values())
-        return (tuple(self.in_links), tuple(self.out_links), pend, self.next_rid,
-                tuple(sorted(self.last_rid_from.items())),
-                tuple(sorted(self.refused_until.items())), tuple(sorted(self.rr_last.items())),
-                self.port_rr)
-
-
-@dataclass
-class AgentView:
-    """The slice of the engine arrays that belongs to one agent (row views, writable)."""
-
-    i: int
-    grad: np.ndarray  # (P,)
-    in_state: np.ndarray  # (P,)
-    out_state: np.ndarray  # (P,)
-    in_count: np.ndarray  # (P,)
-    out_count: np.ndarray  # (P,)
-    in_structure: bool
-
-
-@dataclass
-class StepReport:
-    """What one step did: its index, the links committed (parent, child, port index)."""
-
-    step: int
-    new_links: list[tuple[int, int, int]]
-    events: list[str]
-    messages_sent: int
-    messages_dropped: int
-
-
-class Growth:
+class Growth(GrowthChecks):
     """Programmable network growth of ``n_agents`` agents running ``genome``.
 
     Args:
@@ -308,121 +256,6 @@ class Growth:
             self._parent_agents.discard(i)
         self._links_cache = None
 
-    def links_to_silent(self) -> list[tuple[int, int]]:
-        """(live agent, silent partner) pairs where a live agent still holds a link."""
-        out = []
-        for i, rec in self._agents.items():
-            if self.silent[i]:
-                continue
-            for k, _, _ in rec.in_links + rec.out_links:
-                if self.silent[k]:
-                    out.append((i, k))
-        return sorted(out)
-
-    def repair_pending(self) -> bool:
-        """A repair is under way: a live agent holds a link to a silent one, or a link
-        is held at one live end only (a RELEASE or a give-up not yet through)."""
-        if self.repair is None:
-            return False
-        return bool(self.links_to_silent()) or bool(self.consistency_errors())
-
-    def pending(self) -> dict[int, Pending]:
-        """Agent -> its pending handshake, for the agents that have one."""
-        return {i: rec.pending for i, rec in self._agents.items() if rec.pending is not None}
-
-    def half_links(self) -> np.ndarray:
-        """``(H, 3)`` rows ``(parent, child, port)``, sorted: links committed at the parent
-        whose child is still pending on the same request (its CONFIRM not yet received).
-
-        Not links yet (``links`` leaves them out), but each end knows its partner: the
-        mobile controller keeps such pairs together so that the handshake can finish.
-        """
-        rows = []
-        for i in self._pending_agents:
-            pend = self._agents[i].pending
-            if pend.role != ACCEPTOR:
-                continue
-            prec = self._agents.get(pend.peer)
-            if prec is not None and (i, pend.port, pend.rid) in prec.out_links:
-                rows.append((pend.peer, i, pend.port))
-        return np.array(sorted(rows), dtype=np.int64).reshape(-1, 3)
-
-    def consistency_errors(self) -> list[str]:
-        """Violations of the link invariants (empty when all hold). For tests and checks.
-
-        * a port never holds more links than its capacity, and a full port is BUSY;
-        * a link committed at the parent is committed or pending (same request id) at the
-          child, and a link committed at the child is committed at the parent.
-
-        Silent agents' records, and links of live agents to silent ones, are not checked
-        (see :meth:`links_to_silent`).
-        """
-        errs = []
-        if np.any(self.in_count > self._cap_in) or np.any(self.out_count > self._cap_out):
-            errs.append("a port over capacity")
-        full_in = self.in_count >= self._cap_in
-        full_out = self.out_count >= self._cap_out
-        if np.any(full_in != (self.in_state == BUSY)) or np.any(
-                full_out != (self.out_state == BUSY)):
-            errs.append("busy state does not match link count")
-        silent = self.silent
-        for j, rec in self._agents.items():
-            if silent[j]:
-                continue
-            for c, port, rid in rec.out_links:
-                if silent[c]:
-                    continue
-                crec = self._agents.get(c)
-                ok = crec is not None and (
-                    (j, port, rid) in crec.in_links
-                    or (crec.pending is not None and crec.pending.role == ACCEPTOR
-                        and (crec.pending.peer, crec.pending.port, crec.pending.rid)
-                        == (j, port, rid)))
-                if not ok:
-                    errs.append(f"link {j}->{c} on port {port} committed at {j} only")
-            for par, port, rid in rec.in_links:
-                if silent[par]:
-                    continue
-                prec = self._agents.get(par)
-                if prec is None or (j, port, rid) not in prec.out_links:
-                    errs.append(f"link {par}->{j} on port {port} committed at {j} only")
-        return errs
-
-    def quiescent(self, graph: Graph) -> bool:
-        """Nothing more can happen on ``graph``.
-
-        True when no accepted handshake is unresolved (no agent pending as acceptor, no
-        ACCEPT or CONFIRM in flight), every child's gradients agree with its parent's, the
-        genome changes nothing any more, and no connected pair (j in the structure with an
-        open out-port p, i with an open in-port p) exists. Requests still being sent by a
-        recruiter whose neighbours all refuse do not count: they cannot change anything.
-        """
-        if self.medium.in_flight_kinds() & {ACCEPT, CONFIRM}:
-            return False
-        if any(self._agents[i].pending.role == ACCEPTOR for i in self._pending_agents
-               if not self.silent[i]):
-            return False
-        if self.repair_pending():
-            return False
-        for par, child, port in self.links():
-            if (self._closing.carries_gradient(port)
-                    and self.grad[child, port] != _child_grad(int(self.grad[par, port]))):
-                return False
-        g, i, o = self.grad.copy(), self.in_state.copy(), self.out_state.copy()
-        self.genome.apply_all(g, i, o)
-        if not (np.array_equal(g, self.grad) and np.array_equal(i, self.in_state)
-                and np.array_equal(o, self.out_state)):
-            return False
-        live = ~self.silent[:, None]
-        a = (self.out_state == OPEN) & self._in_struct[:, None] & ~self._closing.mask & live
-        b = (self.in_state == OPEN) & live
-        if graph.any_pair(a, b):
-            return False
-        # closing hook: a closing pair needs both agents in the structure and a condition
-        return not (self._closing.any and self._closing.open_pair(
-            graph, self.grad, self.in_state, self.out_state, self._in_struct,
-            lambda j, i: self.agent(j).linked_with(i)))
-
     def state_bytes(self) -> bytes:
         """A deterministic serialisation of the whole growth state (for hashing)."""
         agents = tuple((i, rec.as_tuple()) for i, rec in sorted(self._agents.items()))
@@ -480,10 +313,10 @@ class Growth:
         recruiters = members[(self.out_state[members] == OPEN).any(axis=1)]
         active = set(recruiters.tolist())
         active.update(i for i, msgs in inbox.items()
-                      if any(m.kind not in _NOT_HANDSHAKE for m in msgs))
+                      if any(m.kind not in NOT_HANDSHAKE for m in msgs))
         active.update(i for i in self._pending_agents if not self.silent[i])
         for i in sorted(active):
-            msgs = [m for m in inbox.get(i, ()) if m.kind not in _NOT_HANDSHAKE]
+            msgs = [m for m in inbox.get(i, ()) if m.kind not in NOT_HANDSHAKE]
             self._handshake(i, now, msgs, graph.neighbours(i))
 
         # (c) gradients
@@ -558,7 +391,7 @@ class Growth:
         v = self._view(i)
         committed = False
         for m in msgs:
-            if m.kind not in _RESOLUTIONS:
+            if m.kind not in RESOLUTIONS:
                 continue
             pend = me.pending
             match = (pend is not None and pend.peer == m.src and pend.rid == m.rid)
@@ -594,7 +427,7 @@ class Growth:
                     if v.in_count[p] >= self._cap_in[p]:
                         v.in_state[p] = BUSY
                     if self._closing.carries_gradient(p):
-                        v.grad[p] = _child_grad(m.value)
+                        v.grad[p] = child_grad(m.value)
                     self._in_struct[i] = True
                     committed = True
                     self._new_links.append((m.src, i, p))
@@ -713,7 +546,7 @@ class Growth:
         me = self.agent(i)
         for m in msgs:
             if any(par == m.src and port == m.port for par, port, _ in me.in_links):
-                self.grad[i, m.port] = _child_grad(m.value)
+                self.grad[i, m.port] = child_grad(m.value)
                 if self.repair is not None:
                     self.repair.heard(i, m.src, m.port, IN, now)
         for child, port, _ in me.out_links:
@@ -730,11 +563,6 @@ class Growth:
         for a, p in zip(*np.nonzero(g0 != self.grad), strict=True):
             self.events.append(f"grad {a} {gradient_name(names[p])} {g0[a, p]}->"
                                f"{self.grad[a, p]}")
-
-
-def _child_grad(parent_value: int) -> int:
-    """A child's gradient from its parent's: +1, undefined stays undefined."""
-    return int(parent_value) + 1 if parent_value >= 0 else UNDEFINED
 
 
 __all__ = ["Growth", "StepReport", "AgentLinks", "Pending", "OPEN", "BUSY", "CLOSED"]
