@@ -137,6 +137,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False,
             doc="once no robot recruits, the structure drives without deadband or bending",
         ),
+        "unfold_straighten": Key(
+            "float", 0.0, low=0.0,
+            doc="for this many s after unfolding starts, bending takes no reaction on a "
+                "chain's robots: each inner robot drives to its partners' midpoint (0 = off)",
+        ),
         "k_bend": Key(
             "float", 0.0, low=0.0,
             doc="bending stiffness: a robot inside a chain moves to its two partners' midpoint",
@@ -433,6 +438,12 @@ def validate(data: dict, source: str) -> ExperimentConfig:
     if bool(g["preset"]) == bool(g["path"]):
         raise UserError(source, "genome", f"preset={g['preset']!r}, path={g['path']!r}",
                         "exactly one of genome.preset and genome.path")
+    mo = raw["motion"]
+    if mo["unfold_straighten"] > 0.0 and not (mo["unfold"] and mo["k_bend"] > 0.0):
+        raise UserError(source, "motion.unfold_straighten",
+                        f"{mo['unfold_straighten']:g} with motion.unfold = "
+                        f"{str(mo['unfold']).lower()} and motion.k_bend = {mo['k_bend']:g}",
+                        "motion.unfold = true and motion.k_bend > 0 (or unfold_straighten = 0)")
     return ExperimentConfig(source=source, raw=raw)
 
 

@@ -154,6 +154,8 @@ class Trial:
         self._spring_range = bool(mo.spring_range)
         self._unfold_ticks = (int(round(UNFOLD_HOLD_S / w.control_period)) if mo.unfold
                               else None)
+        # motion.unfold_straighten: ticks of one-sided bending once unfolding starts
+        self._straighten_ticks = int(round(mo.unfold_straighten / w.control_period))
         self._home = mo.home
         self._make_way_speed = float(mo.closing_make_way)
         self._sends_calls = self.params.call_drift > 0.0 or self.params.call_guidance
@@ -281,20 +283,26 @@ class Trial:
             near = edges
         springs, linked = spring_edges(near, tied, self.n)
         # motion.unfold: once no robot has recruited for UNFOLD_HOLD_S (the camera reports
-        # no recruiter), the structure drives without deadband and bending (docs/settling.md)
+        # no recruiter), the structure drives without deadband and (after the
+        # unfold_straighten window) without bending (docs/settling.md)
         self._no_callers = 0 if callers.any() else self._no_callers + 1
         unfolding = self._unfold_ticks is not None and self._no_callers >= self._unfold_ticks
+        # motion.unfold_straighten: for its first ticks, unfolding bends without reaction
+        straightening = unfolding and (self._no_callers - self._unfold_ticks
+                                       < self._straighten_ticks)
         sensing = Sensing(
             poses=poses, edges=springs, linked=linked,
             in_structure=moving_inside, ir=ir, requests=np.asarray(g.requests_received, dtype=bool),
             flags=self.flags, centre=self._centre(poses, inside, callers),
             calls=self.calls if self._sends_calls else None,
-            bend=chain_triples(links) if self.params.k_bend > 0.0 and not unfolding else None,
+            bend=(chain_triples(links) if self.params.k_bend > 0.0
+                  and (straightening or not unfolding) else None),
             drift=self._make_way(poses, edges, inside),
             travel=None if self.loco is None else self.loco.step(
                 poses, self.roles, inside, edges[linked_edges(edges, links, self.n)],
                 self.object_poses()),
             undamped=moving_inside if unfolding else None,
+            bend_reaction=not straightening,
         )
         wheels, self.last_forces = self.controller.step(sensing)
         wheels = self.sensor_noise.wheels(wheels)

@@ -105,7 +105,8 @@ CASES = [
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
      "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
      "cutoff_band, "
-     "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, k_bend, "
+     "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
+     "unfold_straighten, k_bend, "
      "spring_range, "
      "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross, branch_side", 2),
@@ -176,11 +177,15 @@ CASES = [
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
      "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
      "cutoff_band, "
-     "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, k_bend, "
+     "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
+     "unfold_straighten, k_bend, "
      "spring_range, "
      "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross, branch_side "
      "(did you mean 'k_att'?)", 2),
+    ("straighten-without-unfold", exp(), RUN + ["--set", "motion.unfold_straighten=150"],
+     E + "motion.unfold_straighten: found 150 with motion.unfold = false and motion.k_bend = "
+     "0, expected motion.unfold = true and motion.k_bend > 0 (or unfold_straighten = 0)", 2),
     ("set-bad-value", exp(), RUN + ["--set", "world.n_robots=many"],
      E + "world.n_robots: found 'many' (str), expected an integer", 2),
     ("set-through-value", exp(), RUN + ["--set", "world.n_robots.x=3"],

@@ -8,9 +8,10 @@ from swarm_mj.simulation import UNFOLD_HOLD_S, Trial
 SMALL = ["genome.params={xN=5,yN=3}", "world.n_robots=20", "world.arena_size=[1.7,1.8]"]
 
 
-def trial(unfold: bool) -> Trial:
+def trial(unfold: bool, straighten: float = 0.0) -> Trial:
     cfg = load_experiment("experiments/scaling_creature.toml",
-                          SMALL + [f"motion.unfold={str(unfold).lower()}"])
+                          SMALL + [f"motion.unfold={str(unfold).lower()}",
+                                   f"motion.unfold_straighten={straighten}"])
     return Trial(cfg, 1)
 
 
@@ -42,4 +43,33 @@ def test_unfolding_starts_once_nobody_has_recruited_for_the_hold_and_spares_the_
     for k in range(first, len(seen)):
         unfolding, no_bend, undamped, inside = seen[k]
         assert unfolding and no_bend and np.array_equal(undamped, inside)
+    assert not np.array_equal(tr.world.poses, plain.world.poses)
+
+
+def test_straightening_bends_without_reaction_for_its_window_then_stops_bending():
+    window = 1.5
+    tr, plain = trial(True, straighten=window), trial(True)
+    seen = []
+    step = tr.controller.step
+
+    def spy(s):
+        seen.append((s.undamped is not None, s.bend is not None, s.bend_reaction))
+        return step(s)
+
+    tr.controller.step = spy
+    enough = round((window + 1.0) / tr.cfg.world.control_period)  # unfolding ticks to see
+    while sum(u for u, _, _ in seen) < enough:
+        tr.tick()
+        plain.tick()
+        assert tr.sim_time < 200.0
+    on = np.array([u for u, _, _ in seen])
+    first = int(np.argmax(on))
+    ticks = int(round(window / tr.cfg.world.control_period))
+    # before unfolding: bending with its reaction, as without the key
+    assert all(b and r for _, b, r in seen[:first])
+    # the first `window` s of unfolding: bending without reaction; then no bending
+    assert all(u and b and not r for u, b, r in seen[first:first + ticks])
+    assert all(u and not b and r for u, b, r in seen[first + ticks:])
+    # the same growth as with unfold alone; the straightening moves the structure
+    assert tr.growth.links().tolist() == plain.growth.links().tolist()
     assert not np.array_equal(tr.world.poses, plain.world.poses)

@@ -11,6 +11,14 @@ computes the terms of the triples it belongs to from the relative positions of t
 two, which are its link partners or theirs (within two links, so within range). A chain
 with free ends relaxes to a straight line; the links keep its length. An addition to the
 paper (``motion.k_bend``, 0 = off); see docs/settling.md.
+
+Summed to zero, the terms cancel inside an arc of even curvature (each robot's own term
+and its share of its two neighbours' reactions are equal and opposite to first order), so
+a curled chain straightens only from its ends, over a time that grows as the fourth power
+of its length. Without the reaction (``reaction=False``: ``motion.unfold_straighten``)
+every inner robot drives to its partners' midpoint and the floor takes the reaction: an
+arc straightens along its whole length at once, and a bend held by other springs drives
+the structure across the floor, which is why that form is used for a limited time only.
 """
 
 from __future__ import annotations
@@ -35,16 +43,17 @@ def chain_triples(links: np.ndarray) -> np.ndarray:
     return np.asarray([r[:3] for r in rows], dtype=np.int64).reshape(-1, 3)
 
 
-def bend_rows(triples: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def bend_rows(triples: np.ndarray, n: int, reaction: bool = True,
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Who feels which bend term: ``(owner, row, weight)``, each (3B,), sorted by owner
     then row: robot ``owner[k]`` gets ``weight[k]`` (1 for the middle robot, -1/2 for each
-    end) times the bend term of triple ``triples[row[k]]`` ((B, 3) as
-    :func:`chain_triples` gives them)."""
+    end; 0 for the ends without ``reaction``) times the bend term of triple
+    ``triples[row[k]]`` ((B, 3) as :func:`chain_triples` gives them)."""
     t = np.asarray(triples, dtype=np.int64).reshape(-1, 3)
     rows = np.arange(len(t))
     owner = np.concatenate([t[:, 0], t[:, 1], t[:, 2]])
     row = np.concatenate([rows, rows, rows])
-    weight = np.concatenate([np.ones(len(t)), np.full(2 * len(t), -0.5)])
+    weight = np.concatenate([np.ones(len(t)), np.full(2 * len(t), -0.5 if reaction else 0.0)])
     order = np.argsort(owner * max(len(t), 1) + row, kind="stable")
     return owner[order], row[order], weight[order]
 

@@ -133,6 +133,8 @@ class Sensing:
             of spring-driven robots (:mod:`swarm_mj.controller.locomotion`); None = none.
         undamped: (N,) bool, robots whose spring commands ignore the drive's deadband
             (``motion.unfold``); None = none.
+        bend_reaction: the ends of each chain triple take the reaction of its bend term
+            (False: ``motion.unfold_straighten``, :mod:`swarm_mj.controller.bending`).
     """
 
     poses: np.ndarray
@@ -148,6 +150,7 @@ class Sensing:
     drift: np.ndarray | None = None
     travel: np.ndarray | None = None
     undamped: np.ndarray | None = None
+    bend_reaction: bool = True
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -504,7 +507,7 @@ def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndar
     bending."""
     if s.bend is None or not p.k_bend > 0.0 or not len(s.bend):
         return None
-    who, row, weight = bend_rows(s.bend, n)
+    who, row, weight = bend_rows(s.bend, n, s.bend_reaction)
     mid, par, chi = s.bend[row].T
     rel_of = [to_robot_frame(s.poses[x, :2] - s.poses[who, :2], yaw[who])
               for x in (par, mid, chi)]

@@ -43,7 +43,8 @@ class RobotView:
         nbr_call: (k,) its connections' call hop counts.
         bend: (b, 3, 2) for each chain triple it belongs to, the positions of the triple's
             parent, middle and child relative to it, m (:mod:`swarm_mj.controller.bending`).
-        bend_weight: (b,) its share of each triple's term (1 = middle, -1/2 = an end).
+        bend_weight: (b,) its share of each triple's term (1 = middle, -1/2 = an end, 0 =
+            an end without reaction).
         drift: (2,) an extra drift velocity it chose, robot frame, m/s
             (:mod:`swarm_mj.controller.closing_motion`), or None.
         travel: (2,) its travel velocity, robot frame, m/s (``controller.locomotion``),
@@ -97,7 +98,7 @@ def robot_view(s: Sensing, i: int, owner, other, edge_index) -> RobotView:
 def _bend_view(s: Sensing, i: int) -> tuple[np.ndarray, np.ndarray]:
     """Robot ``i``'s chain triples: ((b, 3, 2) parent, middle, child relative to it in its
     frame, (b,) weights), in :func:`~swarm_mj.controller.bending.bend_rows` order."""
-    owner, row, weight = bend_rows(s.bend, len(s.poses))
+    owner, row, weight = bend_rows(s.bend, len(s.poses), s.bend_reaction)
     mine = owner == i
     t = s.bend[row[mine]]
     yaw = np.full(len(t), s.poses[i, 2])

@@ -150,12 +150,14 @@ def test_alpha_follows_an_obstacle_then_waits_on_a_request():
           contact_stop_drift=False),
      dict(springs="delta", search="beta", structure_repulsion_only=True,
           structure_L_rep=0.3),
-     dict(springs="delta", search="beta", k_bend=2.0, contact_stop=0.02, undamped=True)],
+     dict(springs="delta", search="beta", k_bend=2.0, contact_stop=0.02, undamped=True),
+     dict(springs="delta", search="beta", k_bend=2.0, undamped=True, no_reaction=True)],
 )
 def test_fast_path_equals_per_robot_reference_on_random_scenes(extra):
     rng = np.random.default_rng(3)
     extra = dict(extra)
     undamped = extra.pop("undamped", False)
+    no_reaction = extra.pop("no_reaction", False)
     p = params(**extra)
     uses_calls = p.call_drift > 0 or p.call_guidance
     for _ in range(20):
@@ -172,6 +174,7 @@ def test_fast_path_equals_per_robot_reference_on_random_scenes(extra):
             chain = rng.permutation(n)
             links = np.array([(a, b, 0) for a, b in zip(chain[:-1], chain[1:], strict=True)])
             s.bend = chain_triples(links)
+            s.bend_reaction = not no_reaction
         if undamped:
             s.undamped = rng.random(n) < 0.5
         fc = FlockController(p, n)
@@ -267,3 +270,32 @@ def test_bending_pulls_an_inner_robot_to_its_partners_midpoint_and_sums_to_zero(
     np.testing.assert_allclose(force[1], [0.0, -0.05])  # 0.5 x (midpoint - itself)
     np.testing.assert_allclose(force[[0, 2]], [[0.0, 0.025], [0.0, 0.025]])  # reactions
     np.testing.assert_allclose(force.sum(axis=0), 0.0, atol=1e-15)  # no self-propulsion
+
+
+def _arc_forces(reaction: bool) -> np.ndarray:
+    """(51, 2) bend forces on a chain of 51 robots on an arc (links 0.178 m, radius 1.3 m:
+    a 151-robot creature's curled body), k_bend = 2."""
+    n, radius = 51, 1.3
+    th = np.arange(n) * 0.178 / radius
+    poses = np.column_stack([radius * np.cos(th), radius * np.sin(th), np.zeros(n)])
+    s = sensing(poses, np.zeros((0, 2)), [], [True] * n)
+    s.bend = chain_triples(np.array([(i, i + 1, 0) for i in range(n - 1)]))
+    s.bend_reaction = reaction
+    _, force = FlockController(params(k_bend=2.0), n).step(s)
+    return force
+
+
+def test_bending_with_reaction_cancels_inside_an_even_arc_and_without_it_straightens_it():
+    with_reaction, without = _arc_forces(True), _arc_forces(False)
+    inner = np.linalg.norm(with_reaction[3:-3], axis=1)
+    one_sided = np.linalg.norm(without[1:-1], axis=1)
+    # the midpoint is 0.178^2 / 1.3 = 0.0244 m off every inner robot: k_bend / 2 x 2 x that
+    np.testing.assert_allclose(one_sided, 0.0244, rtol=0.01)
+    assert inner.max() < 0.01 * one_sided.min()  # cancels to ~1 %: the arc stays curled
+    np.testing.assert_allclose(without[[0, -1]], 0.0)  # the chain's ends take no reaction
+    # every inner robot drives towards the arc's centre (poses' yaw 0: robot frame = world)
+    n, radius = 51, 1.3
+    th = np.arange(n) * 0.178 / radius
+    inward = -np.column_stack([np.cos(th), np.sin(th)])[1:-1]
+    np.testing.assert_allclose(np.sum(without[1:-1] * inward, axis=1), one_sided, rtol=1e-3)
+    np.testing.assert_allclose(with_reaction.sum(axis=0), 0.0, atol=1e-12)
