@@ -73,3 +73,21 @@ def test_straightening_bends_without_reaction_for_its_window_then_stops_bending(
     # the same growth as with unfold alone; the straightening moves the structure
     assert tr.growth.links().tolist() == plain.growth.links().tolist()
     assert not np.array_equal(tr.world.poses, plain.world.poses)
+
+
+def test_straightening_opens_a_curled_73_robot_body_that_unfolding_alone_leaves_curled():
+    from swarm_mj.simulation import run_trial
+
+    size = ["genome.params={xN=25,yN=5}", "world.n_robots=146",
+            "world.arena_size=[4.593,4.863]", "motion.unfold=true"]
+    base = load_experiment("experiments/scaling_creature.toml", size)
+    straight = load_experiment("experiments/scaling_creature.toml",
+                               size + ["motion.unfold_straighten=300"])
+    before, after = run_trial(base, 3), run_trial(straight, 3)
+    for m in (before, after):  # both grow the same creature and come to rest
+        assert m["phenotype"] == "match" and m["t_equilibrium_s"] is not None
+        assert m["shape"]["link_crossings"] == 0
+    assert after["t_complete_s"] == before["t_complete_s"]
+    # seed 3 (docs/settling.md): 0.40 with unfold alone, 0.70 straightened
+    assert before["shape"]["body_extension"] < 0.45
+    assert after["shape"]["body_extension"] > 0.65
