@@ -15,17 +15,24 @@ def trial(unfold: bool, straighten: float = 0.0) -> Trial:
     return Trial(cfg, 1)
 
 
-def test_unfolding_starts_once_nobody_has_recruited_for_the_hold_and_spares_the_growth():
-    tr, plain = trial(True), trial(False)
+def record(tr: Trial, what) -> list:
+    """The list that ``what(sensing)`` fills, one entry per controller step of ``tr``."""
     seen = []
     step = tr.controller.step
 
     def spy(s):
-        seen.append((s.undamped is not None, s.bend is None,
-                     None if s.undamped is None else s.undamped.copy(), s.in_structure.copy()))
+        seen.append(what(s))
         return step(s)
 
     tr.controller.step = spy
+    return seen
+
+
+def test_unfolding_starts_once_nobody_has_recruited_for_the_hold_and_spares_the_growth():
+    tr, plain = trial(True), trial(False)
+    seen = record(tr, lambda s: (s.undamped is not None, s.bend is None,
+                                 None if s.undamped is None else s.undamped.copy(),
+                                 s.in_structure.copy()))
     t_match = None
     while t_match is None or tr.sim_time < t_match + UNFOLD_HOLD_S + 1.0:
         info = tr.tick()
@@ -49,14 +56,7 @@ def test_unfolding_starts_once_nobody_has_recruited_for_the_hold_and_spares_the_
 def test_straightening_bends_without_reaction_for_its_window_then_stops_bending():
     window = 1.5
     tr, plain = trial(True, straighten=window), trial(True)
-    seen = []
-    step = tr.controller.step
-
-    def spy(s):
-        seen.append((s.undamped is not None, s.bend is not None, s.bend_reaction))
-        return step(s)
-
-    tr.controller.step = spy
+    seen = record(tr, lambda s: (s.undamped is not None, s.bend is not None, s.bend_reaction))
     enough = round((window + 1.0) / tr.cfg.world.control_period)  # unfolding ticks to see
     while sum(u for u, _, _ in seen) < enough:
         tr.tick()

@@ -272,12 +272,17 @@ def test_bending_pulls_an_inner_robot_to_its_partners_midpoint_and_sums_to_zero(
     np.testing.assert_allclose(force.sum(axis=0), 0.0, atol=1e-15)  # no self-propulsion
 
 
+#: Angles (51,) of a chain of 51 robots on an arc (links 0.178 m, radius 1.3 m: a
+#: 151-robot creature's curled body), rad.
+ARC_RADIUS = 1.3
+ARC_ANGLES = np.arange(51) * 0.178 / ARC_RADIUS
+
+
 def _arc_forces(reaction: bool) -> np.ndarray:
-    """(51, 2) bend forces on a chain of 51 robots on an arc (links 0.178 m, radius 1.3 m:
-    a 151-robot creature's curled body), k_bend = 2."""
-    n, radius = 51, 1.3
-    th = np.arange(n) * 0.178 / radius
-    poses = np.column_stack([radius * np.cos(th), radius * np.sin(th), np.zeros(n)])
+    """(51, 2) bend forces on the chain on the arc (:data:`ARC_ANGLES`), k_bend = 2."""
+    n = len(ARC_ANGLES)
+    poses = np.column_stack([ARC_RADIUS * np.cos(ARC_ANGLES), ARC_RADIUS * np.sin(ARC_ANGLES),
+                             np.zeros(n)])
     s = sensing(poses, np.zeros((0, 2)), [], [True] * n)
     s.bend = chain_triples(np.array([(i, i + 1, 0) for i in range(n - 1)]))
     s.bend_reaction = reaction
@@ -294,8 +299,6 @@ def test_bending_with_reaction_cancels_inside_an_even_arc_and_without_it_straigh
     assert inner.max() < 0.01 * one_sided.min()  # cancels to ~1 %: the arc stays curled
     np.testing.assert_allclose(without[[0, -1]], 0.0)  # the chain's ends take no reaction
     # every inner robot drives towards the arc's centre (poses' yaw 0: robot frame = world)
-    n, radius = 51, 1.3
-    th = np.arange(n) * 0.178 / radius
-    inward = -np.column_stack([np.cos(th), np.sin(th)])[1:-1]
+    inward = -np.column_stack([np.cos(ARC_ANGLES), np.sin(ARC_ANGLES)])[1:-1]
     np.testing.assert_allclose(np.sum(without[1:-1] * inward, axis=1), one_sided, rtol=1e-3)
     np.testing.assert_allclose(with_reaction.sum(axis=0), 0.0, atol=1e-12)
