@@ -7,7 +7,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 EXPERIMENT ?= experiments/fig4_creature.toml
 
-.PHONY: run test lint bench paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
+.PHONY: run test lint bench fingerprint paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
 
 $(STAMP): pyproject.toml scripts/install-render-deps.sh
 	bash scripts/install-render-deps.sh
@@ -28,6 +28,11 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(VENV)/bin/swarm-mj bench
+
+# One sha256 per fixed case of the whole state after every tick: run before and after a
+# change that claims to keep results bit-identical, and compare the lines
+fingerprint: $(STAMP)
+	$(VENV)/bin/swarm-mj fingerprint
 
 # The paper's scenarios over seeds 0-19, with their success counts and t_complete_s stats
 paper-check: $(STAMP)

@@ -23,6 +23,7 @@ COMMANDS = {
     "sweep": "run a campaign (a sweep file, or an experiment over seeds): results and report",
     "report": "rebuild a sweep's report (report.md and plots) from its results",
     "bench": "print performance figures",
+    "fingerprint": "hash the full state of fixed cases every tick (the bit-identity check)",
     "view": "open a run's recording in rerun, or an experiment's scene in MuJoCo's viewer",
 }
 

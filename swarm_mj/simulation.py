@@ -418,8 +418,12 @@ def run_trial(
     seed: int,
     observers: Sequence[Observer] = (),
     progress: Callable[[str], None] | None = None,
+    after_tick: Callable[[Trial], None] | None = None,
 ) -> dict:
     """Run one trial to its stop rule or time limit; return the metrics.json dict.
+
+    ``after_tick(trial)``, when given, is called after every tick (``swarm-mj fingerprint``
+    hashes the whole state there); it must not change the trial.
 
     A run that fails at run time (:class:`~swarm_mj.errors.RunError`, e.g. a physics
     blow-up) or is interrupted (Ctrl-C) ends there: its metrics say so under ``"error"``
@@ -461,6 +465,8 @@ def run_trial(
     try:
         while trial.sim_time < stop.max_time - 1e-9:
             info = trial.tick()
+            if after_tick is not None:
+                after_tick(trial)
             t = trial.sim_time
             if info.phenotype == "match" and t_complete is None:
                 t_complete = t
