@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
+
 
 class TravelTracker:
     """Follows one travel. ``poses`` are (N, 3) arena poses, ``links`` (L, 3) rows
@@ -83,7 +85,7 @@ class TravelTracker:
             self.link_max = max(self.link_max, float(np.max(np.hypot(d[:, 0], d[:, 1]))))
         self.links_now = {tuple(int(v) for v in r) for r in links}
         c = poses[self.members, :2].mean(axis=0)
-        self.travel = float(np.dot(c - self.c0, self.u))
+        self.travel = float(fpmath.dot(c - self.c0, self.u))
 
     @property
     def match_fraction(self) -> float:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.growth.closing import PEER, agent_env
 from swarm_mj.growth.ports import OPEN
 
@@ -119,7 +120,7 @@ def make_way_robot(rel: np.ndarray, nbrs: np.ndarray, pairs: np.ndarray,
         if int(a) not in where or int(b) not in where:
             continue
         ra, rb = rel[where[int(a)]], rel[where[int(b)]]
-        if float(ra @ rb) >= 0.0:  # not inside the circle on ab: not in the way
+        if float(fpmath.dot(ra, rb)) >= 0.0:  # not inside the circle on ab: not in the way
             continue
         total = total + speed * _away(np.zeros((1, 2)), ra[None], rb[None])[0]
     return _cap(total[None], speed)[0]

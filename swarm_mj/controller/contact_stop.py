@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from swarm_mj import fpmath
+
 if TYPE_CHECKING:
     from swarm_mj.controller.flock import MotionParams
 
@@ -26,18 +28,18 @@ def without_contacts(vel: np.ndarray, ir: np.ndarray, p: MotionParams) -> np.nda
     against a wall or another robot then stops pushing it, as a bumper would make it,
     and keeps only the part of its command that slides along it."""
     vel = np.asarray(vel, dtype=float)
-    dirs = np.stack([np.cos(p.ir_angles), np.sin(p.ir_angles)], axis=1)  # (8, 2)
+    dirs = np.stack([fpmath.cos(p.ir_angles), fpmath.sin(p.ir_angles)], axis=1)  # (8, 2)
     hit = ir < p.contact_stop  # (M, 8)
     if not hit.any():
         return vel.copy()
 
     def feasible(v):  # (M, 2) -> (M,): pushes into no contact (to rounding)
-        return ~np.any(hit & (v @ dirs.T > 1e-12), axis=1)
+        return ~np.any(hit & (fpmath.matmul(v, dirs.T) > 1e-12), axis=1)
 
     best = np.where(feasible(vel)[:, None], vel, 0.0)
     gap = np.where(feasible(vel), 0.0, np.hypot(vel[:, 0], vel[:, 1]))  # distance to best
     for k in range(len(dirs)):
-        comp = vel @ dirs[k]
+        comp = fpmath.matvec(vel, dirs[k])
         face = vel - comp[:, None] * dirs[k]
         ok = hit[:, k] & (comp > 0.0) & feasible(face) & (comp < gap)
         best = np.where(ok[:, None], face, best)

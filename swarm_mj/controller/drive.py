@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj import fpmath
+
 
 @dataclass(frozen=True)
 class DriveParams:
@@ -56,10 +58,10 @@ def velocity_to_unicycle(
     """
     vx, vy = vel[:, 0], vel[:, 1]
     speed = np.hypot(vx, vy)
-    angle = np.arctan2(vy, vx)
+    angle = fpmath.arctan2(vy, vx)
     backwards = np.asarray(reverse) & (np.abs(angle) > 0.5 * np.pi)
     err = np.where(backwards, angle - np.copysign(np.pi, angle), angle)
-    along = np.cos(err)
+    along = fpmath.cos(err)
     v = np.where(backwards, -speed * along, speed * along)
     omega = p.turn_gain * err
     moving = speed >= (p.deadband if deadband is None else deadband)

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.controller import motion_kernels as mk
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.contact_stop import without_contacts
@@ -171,7 +172,7 @@ def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, n
 
 def to_robot_frame(vec: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """World-frame vectors (M, 2) into the frames of robots with headings ``yaw`` (M,)."""
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = fpmath.cos(yaw), fpmath.sin(yaw)
     return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
 
 
@@ -391,7 +392,7 @@ class FlockController:
             pairs, both_ways = np.stack([owner, other], axis=1), False
         poses = np.ascontiguousarray(s.poses, dtype=float)
         yaw = poses[:, 2]
-        cos, sin = np.cos(yaw), np.sin(yaw)
+        cos, sin = fpmath.cos(yaw), fpmath.sin(yaw)
         bend = _bend_force(s, n, yaw, p)
         calls = _NO_INTS if s.calls is None else np.ascontiguousarray(s.calls, dtype=np.int64)
         drift = _NO_ROWS if s.drift is None else np.ascontiguousarray(s.drift, dtype=float)
@@ -405,8 +406,8 @@ class FlockController:
             p.structure_L_rep, p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band,
             p.gain, p.speed_max, p.call_drift, p.call_guidance, p.search == "beta",
             p.search_speed)
-        err, back = mk.heading_errors(np.arctan2(ys, xs), driven)
-        along = np.cos(err)
+        err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
+        along = fpmath.cos(err)
         front, right = self._columns
         wheels, self.mode, self.timer, self.patience = mk.wheels_and_search(
             driven, err, back, along, speeds, np.ascontiguousarray(s.ir, dtype=float),
@@ -425,7 +426,8 @@ class FlockController:
         p, n = self.params, self.n
         owner, other, eidx = directed_edges(s.edges, n)
         yaw = s.poses[:, 2]
-        cos, sin = np.cos(yaw), np.sin(yaw)  # once per robot: the values to_robot_frame takes
+        # once per robot: the values to_robot_frame takes
+        cos, sin = fpmath.cos(yaw), fpmath.sin(yaw)
         rel = _rotate_into(s.poses[other, :2] - s.poses[owner, :2], cos[owner], sin[owner])
         terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
         # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)

@@ -30,6 +30,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarm_mj import fpmath
+
 #: Hop count of a robot that holds no heading.
 NO_HEADING = 1 << 20
 #: A pushing leader is aligned when the object is within this angle of its way to the goal.
@@ -84,9 +86,9 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     u = d / max(float(np.hypot(*d)), 1e-9)
     perp = np.array([-u[1], u[0]])
     rel = pos - obj
-    along, lat = rel @ u, rel @ perp
+    along, lat = fpmath.matvec(rel, u), fpmath.matvec(rel, perp)
     r = p.object_radius
-    cone = np.arctan2(np.abs(lat), -along)  # angle between (object - leader) and u
+    cone = fpmath.arctan2(np.abs(lat), -along)  # angle between (object - leader) and u
     was = np.zeros(len(pos), dtype=bool) if pushing is None else pushing
     touching = np.hypot(rel[:, 0], rel[:, 1]) < p.contact
     aligned = (along < 0.0) & (cone < np.where(was, PUSH_CONE_OUT, PUSH_CONE))
@@ -102,9 +104,9 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     target = np.where(aligned[:, None], obj + u * ahead,
                       np.where((along < 0.0)[:, None], behind, around))
     t = target - pos
-    bearing = np.arctan2(t[:, 1], t[:, 0])
-    ua = np.arctan2(u[1], u[0])
-    turn = np.clip(np.angle(np.exp(1j * (bearing - ua))), -p.carry_turn, p.carry_turn)
+    bearing = fpmath.arctan2(t[:, 1], t[:, 0])
+    ua = fpmath.arctan2(u[1], u[0])
+    turn = np.clip(fpmath.wrap_angle(bearing - ua), -p.carry_turn, p.carry_turn)
     return np.where(carried, ua + turn, bearing), aligned
 
 
@@ -152,9 +154,9 @@ def square_turn(nbr_rel: np.ndarray, heading: float, gain: float) -> float:
     if len(nbr_rel) < 2 or gain <= 0.0:
         return 0.0
     c = nbr_rel - nbr_rel.mean(axis=0)
-    cov = c.T @ c
+    cov = fpmath.matmul(c.T, c)
     # the principal direction of a symmetric 2 x 2 matrix, in closed form
-    ang = 0.5 * np.arctan2(2.0 * cov[0, 1], cov[0, 0] - cov[1, 1])
+    ang = 0.5 * fpmath.arctan2(2.0 * cov[0, 1], cov[0, 0] - cov[1, 1])
     phi = (ang - (heading + 0.5 * np.pi) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
     return float(-gain * phi)
 
@@ -184,7 +186,7 @@ def square_turns(pos: np.ndarray, who: np.ndarray, heading: np.ndarray, linked: 
     cxx = sxx - sx * sx / kk  # the scatter matrix about the neighbours' mean
     cyy = syy - sy * sy / kk
     cxy = sxy - sx * sy / kk
-    ang = 0.5 * np.arctan2(2.0 * cxy, cxx - cyy)
+    ang = 0.5 * fpmath.arctan2(2.0 * cxy, cxx - cyy)
     phi = (ang - (heading + 0.5 * np.pi) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
     turn[on] = -gain * phi[on]
     return turn
@@ -254,7 +256,8 @@ class HeadingRelay:
         (``turn * perp(position - pivot)``) where a turn is held."""
         held = self.hop < NO_HEADING
         h = np.where(held, self.heading, 0.0)
-        vel = np.where(held[:, None], speed * np.stack([np.cos(h), np.sin(h)], axis=-1), 0.0)
+        vel = np.where(held[:, None],
+                       speed * np.stack([fpmath.cos(h), fpmath.sin(h)], axis=-1), 0.0)
         turning = held & (self.turn != 0.0)
         if positions is not None and turning.any():
             r = positions[turning] - self.pivot[turning]
@@ -282,7 +285,7 @@ class Locomotion:
             return None
         p = self.params
         to_goal = p.goal[None, :] - poses[:, :2]
-        bearing = np.arctan2(to_goal[:, 1], to_goal[:, 0])
+        bearing = fpmath.arctan2(to_goal[:, 1], to_goal[:, 0])
         if p.steer == "object" and objects is not None and len(objects):
             bearing, self.pushing = push_bearing(poses[:, :2], objects[0, :2], p.goal, p,
                                                  self.pushing)

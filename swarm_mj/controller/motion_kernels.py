@@ -4,8 +4,8 @@ They compute exactly (bit for bit) what the numpy path of :mod:`swarm_mj.control
 computes: the same arithmetic on the same values in the same order, one loop over the
 directed connections (the springs, summed per robot in (owner, neighbour) order from 0.0,
 as ``np.bincount`` sums them) and loops over the robots instead of ~50 numpy passes. The
-transcendental functions whose numpy versions may differ from the C library's in the last
-bit (``np.arctan2``, ``np.cos``, ``np.sin``) stay in numpy, between the kernels;
+transcendental functions (``atan2``, ``cos``, ``sin``) run between the kernels, through
+:mod:`swarm_mj.fpmath` (the C library's values on every CPU);
 ``np.hypot`` is the C library's ``hypot`` in both. numpy's ``maximum``, ``minimum`` and
 ``clip`` are reproduced with their NaN and signed-zero rules (:func:`_maximum`,
 :func:`_minimum`, :func:`_clip`).

@@ -8,8 +8,8 @@ determinant is the numpy path's expression, term for term (no fused multiply-add
 without ``fastmath``), so every sign and every margin test is the same for every input.
 The two sums of the last checks (the hull's turns, the triangles' areas) are numpy's
 pairwise summation, replayed (:func:`pairwise_sum`). The one other operation is
-``atan2`` of each hull turn, which may differ from ``np.arctan2`` in the last bit (numpy
-picks a SIMD version by CPU); the turns of a closed polygon add up to a multiple of 2 pi
+``atan2`` of each hull turn, the C library's, as :func:`swarm_mj.fpmath.arctan2` computes
+it on the numpy path; the turns of a closed polygon add up to a multiple of 2 pi
 within ~1e-13, and the test asks whether that multiple is -1 with a tolerance of 1e-6,
 so the answer is the same.
 

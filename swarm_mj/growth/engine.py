@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.growth.agents import (
     ABORT,
     ACCEPT,
@@ -509,7 +510,7 @@ class Growth(GrowthChecks):
                     u = growth_direction(rel, self._in_struct[nbrs], back)
                     if u is not None:
                         r = rel[np.searchsorted(nbrs, order)]
-                        inside = (r @ u) >= np.cos(self.recruit_cone) * np.hypot(
+                        inside = fpmath.matvec(r, u) >= fpmath.cos(self.recruit_cone) * np.hypot(
                             r[:, 0], r[:, 1])
                         coned = coned or not inside.all()
                         order = order[inside]

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
+from swarm_mj import fpmath
 from swarm_mj.growth.delaunay_kernels import pruned_graph
 from swarm_mj.growth.retriangulate import DelaunayCache
 
@@ -213,9 +214,11 @@ def _line_edges(pts: np.ndarray) -> np.ndarray:
     if m < 2:
         return np.zeros((0, 2), dtype=np.int64)
     centred = pts - pts.mean(axis=0)
-    # principal direction without an SVD of an (M, 2) matrix: eigenvector of the 2x2 scatter
-    _, vecs = np.linalg.eigh(centred.T @ centred)
-    proj = centred @ vecs[:, -1]
+    cx, cy = centred[:, 0], centred[:, 1]
+    # principal direction of the 2 x 2 scatter [[sxx, sxy], [sxy, syy]] in closed form (no
+    # LAPACK): the angle 0.5 atan2(2 sxy, sxx - syy) in [-pi/2, pi/2], so its x >= 0
+    ang = 0.5 * fpmath.arctan2(2.0 * np.sum(cx * cy), np.sum(cx * cx) - np.sum(cy * cy))
+    proj = cx * fpmath.cos(ang) + cy * fpmath.sin(ang)
     order = np.lexsort((pts[:, 1], pts[:, 0], proj))
     return np.stack([order[:-1], order[1:]], axis=1)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.shape import segments_cross
 
 #: ``id``: round-robin in id order (the paper's); ``clearance`` and ``outward``: by position.
@@ -82,7 +83,7 @@ def outward_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray,
     u = growth_direction(rel, inside, parent)
     if u is None:
         return ids[np.argsort(inside, kind="stable")]
-    along = rel @ u
+    along = fpmath.matvec(rel, u)
     across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
     return ids[np.lexsort((-(along - across), inside))]
 

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.growth import delaunay_kernels
 
 #: Relative safety margin of every geometric test (Qhull's rounding is ~1e-15 S).
@@ -346,7 +347,7 @@ class DelaunayCache:
         # winding number (>= 1), so a total of -2 pi is one polygon, once round
         e = ext[b] - ext[a]
         e2 = e[k]
-        turn = np.arctan2(e[:, 0] * e2[:, 1] - e[:, 1] * e2[:, 0],
+        turn = fpmath.arctan2(e[:, 0] * e2[:, 1] - e[:, 1] * e2[:, 0],
                           e[:, 0] * e2[:, 0] + e[:, 1] * e2[:, 1])
         return bool(abs(turn.sum() + 2.0 * np.pi) < 1e-6)
 

@@ -23,6 +23,8 @@ equal values the second), so even the sign of a zero follows the numpy path. Pla
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -297,8 +299,8 @@ def planar_ctrl(v, qpos, ctrl):
     ``ctrl[3 i + 1] = v[i] sin(yaw_i)``, ``yaw_i = qpos[3 i + 2]`` (packed joints)."""
     for i in range(v.shape[0]):
         yaw = qpos[3 * i + 2]
-        ctrl[3 * i] = v[i] * np.cos(yaw)
-        ctrl[3 * i + 1] = v[i] * np.sin(yaw)
+        ctrl[3 * i] = v[i] * math.cos(yaw)
+        ctrl[3 * i + 1] = v[i] * math.sin(yaw)
 
 
 @numba.njit(cache=True, error_model="numpy")

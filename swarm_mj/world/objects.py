@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.errors import UserError, check_known_keys
 
 GRAVITY = 9.81
@@ -210,7 +211,7 @@ class ObjectSet:
         """(K, 3) x, y (m), yaw (rad) of the objects, from ``data`` (an ``MjData``)."""
         pos = data.xpos[self._body][:, :2]
         mat = data.xmat[self._body].reshape(-1, 3, 3)
-        yaw = np.arctan2(mat[:, 1, 0], mat[:, 0, 0])
+        yaw = fpmath.arctan2(mat[:, 1, 0], mat[:, 0, 0])
         return np.column_stack([pos, yaw])
 
     def see(self, data, origins: np.ndarray, dirs: np.ndarray, ranges: np.ndarray,
@@ -220,7 +221,7 @@ class ObjectSet:
         if not len(self.items):
             return ranges
         out = ranges.copy()
-        d = dirs / np.maximum(np.linalg.norm(dirs, axis=-1, keepdims=True), 1e-300)
+        d = dirs / np.maximum(np.sqrt(fpmath.dot(dirs, dirs))[..., None], 1e-300)
         for it, pose in zip(self.items, self.poses(data), strict=True):
             reach = footprint_radius(it) + max_range
             near = np.hypot(*(origins[:, 0, :] - pose[:2]).T) <= reach + 0.2
@@ -238,8 +239,8 @@ class ObjectSet:
 def ray_disc(o: np.ndarray, d: np.ndarray, r: float) -> np.ndarray:
     """Distance along unit rays (origins ``o`` relative to the disc's centre, directions
     ``d``, both (..., 2)) to a circle of radius ``r``: the smallest root >= 0, or inf."""
-    b = np.einsum("...i,...i->...", o, d)
-    c = np.einsum("...i,...i->...", o, o) - r * r
+    b = fpmath.dot(o, d)
+    c = fpmath.dot(o, o) - r * r
     disc = b * b - c
     sq = np.sqrt(np.maximum(disc, 0.0))
     t0, t1 = -b - sq, -b + sq
@@ -252,7 +253,7 @@ def ray_box(o: np.ndarray, d: np.ndarray, yaw: float, hx: float, hy: float) -> n
     ``d``, (..., 2)) to a rectangle of half extents hx, hy turned by ``yaw``: >= 0, or inf."""
     c, s = math.cos(yaw), math.sin(yaw)
     rot = np.array([[c, -s], [s, c]])  # local -> world; world -> local is its transpose
-    ol, dl = o @ rot, d @ rot
+    ol, dl = fpmath.matmul(o, rot), fpmath.matmul(d, rot)
     half = np.array([hx, hy])
     with np.errstate(divide="ignore", invalid="ignore"):
         ta, tb = (-half - ol) / dl, (half - ol) / dl

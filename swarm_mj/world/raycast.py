@@ -20,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from swarm_mj import fpmath
+
 #: Slack (m) of the static-shape culling in :func:`cast`: far above rounding errors.
 _CULL_MARGIN = 1e-6
 
@@ -153,7 +155,7 @@ def cast_reference(origins, dirs, centres, radius, max_range, rects=None, circle
         for k in range(s):
             o = origins[i, k]
             dv = np.asarray(dirs[i, k], dtype=float)
-            dv = dv / np.linalg.norm(dv)
+            dv = dv / np.sqrt(fpmath.dot(dv, dv))
             for kind, owner, g in targets:
                 if owner == i:
                     continue

@@ -35,6 +35,8 @@ import math
 import mujoco
 import numpy as np
 
+from swarm_mj import fpmath
+
 ROBOT_RADIUS = 0.054
 SHELL_Z = (0.005, 0.040)
 WHEEL_RADIUS = 0.015
@@ -84,10 +86,10 @@ def _quat_zaxis(direction) -> list[float]:
     """Unit quaternion whose frame's z axis points along the unit vector ``direction``."""
     z = np.array([0.0, 0.0, 1.0])
     d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
+    d = d / math.sqrt(fpmath.dot(d, d))
     axis = np.cross(z, d)
-    s = np.linalg.norm(axis)
-    c = float(z @ d)
+    s = math.sqrt(fpmath.dot(axis, axis))
+    c = float(fpmath.dot(z, d))
     if s < 1e-12:
         return [1.0, 0.0, 0.0, 0.0] if c > 0 else [0.0, 1.0, 0.0, 0.0]
     angle = math.atan2(s, c)

@@ -7,6 +7,7 @@ import time
 import mujoco
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.errors import RunError
 from swarm_mj.world import fast_compile, kernels, objects, raycast, robot
 from swarm_mj.world.arena import build_spec, place_robots
@@ -198,8 +199,8 @@ class World:
                 ctrl, yaw = d.ctrl.reshape(-1, 3), d.qpos.reshape(-1, 3)[:, 2]
                 ctrl[:, 2] = om
                 for _ in range(self.cfg.substeps):
-                    np.multiply(v, np.cos(yaw), out=ctrl[:, 0])
-                    np.multiply(v, np.sin(yaw), out=ctrl[:, 1])
+                    np.multiply(v, fpmath.cos(yaw), out=ctrl[:, 0])
+                    np.multiply(v, fpmath.sin(yaw), out=ctrl[:, 1])
                     mujoco.mj_step(m, d)
             else:
                 qyaw = self._q[:, 2]
@@ -207,8 +208,8 @@ class World:
                 d.ctrl[self._act[:, 2]] = om
                 for _ in range(self.cfg.substeps):
                     yaw = d.qpos[qyaw]
-                    d.ctrl[ax] = v * np.cos(yaw)
-                    d.ctrl[ay] = v * np.sin(yaw)
+                    d.ctrl[ax] = v * fpmath.cos(yaw)
+                    d.ctrl[ay] = v * fpmath.sin(yaw)
                     mujoco.mj_step(m, d)
         else:
             d.ctrl[self._act[:, 0]] = w[:, 0]
