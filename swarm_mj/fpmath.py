@@ -87,7 +87,7 @@ def log(x):
 @numba.vectorize(_TWO, cache=True)
 def power(x, y):
     """x**y; the C library's ``pow``."""
-    return x ** y
+    return math.pow(x, y)
 
 
 def wrap_angle(a):

@@ -65,10 +65,18 @@ SEED_ROBOT = 0
 
 
 def versions() -> dict[str, str]:
-    """Versions that a bit-identical comparison of results depends on."""
-    import mujoco
+    """Versions that a bit-identical comparison of results depends on: the package, MuJoCo,
+    numpy, numba, scipy and Python (``platform.python_version()``). Results are the same
+    bits on every x86-64 CPU for the same versions (:mod:`swarm_mj.fpmath`)."""
+    import platform
 
-    return {"swarm_mj": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__}
+    import mujoco
+    import numba
+    import scipy
+
+    return {"swarm_mj": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "numba": numba.__version__, "scipy": scipy.__version__,
+            "python": platform.python_version()}
 
 
 #: ``motion.unfold``: how long no robot must have recruited before the structure unfolds, s.

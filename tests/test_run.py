@@ -33,7 +33,7 @@ def test_run_writes_metrics_config_and_picture(tmp_path):
         "fig5_creature", 14, "planar", 20)
     assert m["completed"] and m["phenotype"] == "match" and len(m["links"]) == 8
     assert m["t_complete_s"] <= m["t_equilibrium_s"] <= m["sim_time_s"] <= 600
-    assert set(m["versions"]) == {"swarm_mj", "mujoco", "numpy"}
+    assert set(m["versions"]) == {"swarm_mj", "mujoco", "numpy", "numba", "scipy", "python"}
     assert len(m["state_hash"]) == 64
     assert all(set(ln) == {"parent", "child", "port"} for ln in m["links"])
     # every robot judged by itself that it was done, after the structure was complete

@@ -2,33 +2,31 @@
 20-seed success-rate check (>= 19/20 planar, >= 18/20 in wheeled fidelity, for all four)."""
 
 import json
-import platform
+import sys
 from pathlib import Path
 
 import pytest
 
 from swarm_mj.campaign import load_sweep, make_executor, run_campaign
-from swarm_mj.simulation import versions
 
 ROOT = Path(__file__).parents[1]
 GOLDEN = json.loads((ROOT / "tests" / "golden" / "scenarios.json").read_text())
 
-import sys  # noqa: E402
-
 sys.path.insert(0, str(ROOT / "tests" / "golden"))
+from golden_check import require_comparable  # noqa: E402
 from regenerate import run_case  # noqa: E402
 
 
 @pytest.mark.parametrize("case", GOLDEN["cases"],
                          ids=lambda c: f"{c['experiment']}-{c['fidelity']}-seed{c['seed']}")
 def test_fixed_seed_regression(case):
+    require_comparable(GOLDEN, "tests/golden/scenarios.json")
     got = run_case(case["experiment"], case["seed"], case["fidelity"])
     assert got["phenotype"] == "match" and got["completed"]
     assert got["links"] == case["links"]
     for key in ("t_complete_s", "t_equilibrium_s", "sim_time_s"):
         assert got[key] == case[key], key
-    if platform.machine() == GOLDEN["machine"] and versions() == GOLDEN["versions"]:
-        assert got["state_hash"] == case["state_hash"]  # bit-identical final state
+    assert got["state_hash"] == case["state_hash"]  # bit-identical final state, any x86-64
 
 
 @pytest.mark.parametrize(

@@ -246,7 +246,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
 @numba.njit(cache=True)
 def heading_errors(angle, reverse):
     """``velocity_to_unicycle``'s heading errors (M,) and ``backwards`` (M,) bool from the
-    command angles (M,) (``np.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command
+    command angles (M,) (``fpmath.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command
     behind the robot is followed backwards."""
     m = angle.shape[0]
     err = np.empty(m)
@@ -271,7 +271,7 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
     """The rest of :func:`~swarm_mj.controller.flock.behaviour` for N robots.
 
     Args:
-        driven: (N,) bool; ``err``, ``back``, ``along`` (= ``np.cos(err)``), ``speeds``:
+        driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:
             (N,), of the spring command of a driven robot, else of its HOME command
             (:func:`commands`, :func:`heading_errors`).
         ir: (N, 8) m; requests: (N,) bool; mode (N,) int8, timer, patience (N,) s.

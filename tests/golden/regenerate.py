@@ -1,9 +1,15 @@
-"""Regenerate tests/golden/scenarios.json (only after checking a change of results by hand).
+"""Regenerate the goldens (only after checking a change of results by hand):
 
     .venv/bin/python tests/golden/regenerate.py
 
-Each entry is one short fixed-seed run of a paper scenario; tests/test_scenarios.py
-compares fresh runs with it.
+- ``scenarios.json``: short fixed-seed runs of the paper's scenarios (metrics and the final
+  ``state_hash``), compared by ``tests/test_scenarios.py``;
+- ``fingerprint.json``: the output of ``swarm-mj fingerprint`` (one sha256 per fixed case of
+  the whole state after every tick), compared by ``tests/test_portable.py`` with numpy's
+  CPU-dispatched functions made to raise.
+
+Both record the versions they depend on (:func:`swarm_mj.simulation.versions`) and the
+platform; :mod:`golden_check` refuses to compare hashes made with other versions.
 """
 
 import json
@@ -14,6 +20,7 @@ from swarm_mj.config import load_experiment
 from swarm_mj.simulation import run_trial
 
 ROOT = Path(__file__).parents[2]
+HERE = Path(__file__).parent
 #: (experiment, seed, fidelity): seeds chosen among 0-19 for short runs.
 CASES = [
     ("fig4_creature", 18, "planar"),
@@ -33,15 +40,26 @@ def run_case(name: str, seed: int, fidelity: str) -> dict:
     return {k: m[k] for k in keep}
 
 
-def main() -> None:
-    out = {"machine": platform.machine(), "versions": None, "cases": []}
-    for case in CASES:
-        out["cases"].append(run_case(*case))
+def provenance() -> dict:
+    """What a golden hash depends on: the machine's architecture and the versions."""
     from swarm_mj.simulation import versions
 
-    out["versions"] = versions()
-    path = Path(__file__).with_name("scenarios.json")
+    return {"machine": platform.machine(), "platform": platform.platform(),
+            "versions": versions()}
+
+
+def main() -> None:
+    out = {**provenance(), "cases": [run_case(*case) for case in CASES]}
+    path = HERE / "scenarios.json"
     path.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {path}")
+
+    from swarm_mj.commands.fingerprint import CASES as FP_CASES
+    from swarm_mj.commands.fingerprint import run_case as fingerprint_case
+
+    rows = [list(fingerprint_case(c)) for c in FP_CASES]
+    path = HERE / "fingerprint.json"
+    path.write_text(json.dumps({**provenance(), "cases": rows}, indent=1) + "\n")
     print(f"wrote {path}")
 
 
