@@ -202,7 +202,7 @@ CASES = [
      "'wheeled') (see 'swarm-mj run --help')", 2),
     ("unknown-command", {}, ["fly"],
      "swarm-mj: error: argument command: invalid choice: 'fly' (choose from 'grow', 'model', "
-     "'run', 'sweep', 'report', 'bench', 'view') (see 'swarm-mj --help')", 2),
+     "'run', 'sweep', 'report', 'bench', 'fingerprint', 'view') (see 'swarm-mj --help')", 2),
     # ---- sweep files and sweep arguments
     ("sweep-misspelt-key", sweep('seeds = "0-1"', 'seedz = "0-1"'), SWEEP,
      S + "sweep.seedz: found an unknown key, expected one of name, description, base, seeds, "

@@ -75,19 +75,42 @@ def test_straightening_bends_without_reaction_for_its_window_then_stops_bending(
     assert not np.array_equal(tr.world.poses, plain.world.poses)
 
 
-def test_straightening_opens_a_curled_73_robot_body_that_unfolding_alone_leaves_curled():
-    from swarm_mj.simulation import run_trial
+def _placed_arc_extension(reaction: bool, seconds: float = 40.0) -> float:
+    """End-to-end extension of a chain of 25 robots placed on an arc (radius 1 m, links of
+    0.178 m at their rest length, extension 0.396) after ``seconds`` of the scaling
+    creature's controller in MuJoCo, every robot undamped and bending on: with its reaction
+    (as during growth) or without (``motion.unfold_straighten``)."""
+    from swarm_mj.controller import Sensing
+    from swarm_mj.controller.bending import chain_triples
+    from swarm_mj.shape import extension
 
-    size = ["genome.params={xN=25,yN=5}", "world.n_robots=146",
-            "world.arena_size=[4.593,4.863]", "motion.unfold=true"]
-    base = load_experiment("experiments/scaling_creature.toml", size)
-    straight = load_experiment("experiments/scaling_creature.toml",
-                               size + ["motion.unfold_straighten=300"])
-    before, after = run_trial(base, 3), run_trial(straight, 3)
-    for m in (before, after):  # both grow the same creature and come to rest
-        assert m["phenotype"] == "match" and m["t_equilibrium_s"] is not None
-        assert m["shape"]["link_crossings"] == 0
-    assert after["t_complete_s"] == before["t_complete_s"]
-    # seed 3 (docs/settling.md): 0.40 with unfold alone, 0.70 straightened
-    assert before["shape"]["body_extension"] < 0.45
-    assert after["shape"]["body_extension"] > 0.65
+    n, radius, link = 25, 1.0, 0.178
+    cfg = load_experiment("experiments/scaling_creature.toml",
+                          ["genome.params={xN=5,yN=3}", f"world.n_robots={n}",
+                           "world.arena_size=[6,6]", "world.placement_size=[]",
+                           f"motion.L_att={link}"])
+    tr = Trial(cfg, 0)
+    angle = (np.arange(n) - (n - 1) / 2) * link / radius
+    tr.world.place(np.column_stack([radius * np.cos(angle), radius * np.sin(angle),
+                                    angle + np.pi / 2]))
+    links = np.array([(i, i + 1, 0) for i in range(n - 1)])
+    everyone = np.ones(n, dtype=bool)
+    for _ in range(int(round(seconds / cfg.world.control_period))):
+        poses = tr.world.poses
+        wheels, _ = tr.controller.step(Sensing(
+            poses=poses, edges=links[:, :2], linked=np.ones(n - 1, dtype=bool),
+            in_structure=everyone, ir=tr.world.ir_ranges(), requests=~everyone, flags=everyone,
+            centre=poses[:, :2].mean(axis=0), bend=chain_triples(links), undamped=everyone,
+            bend_reaction=reaction))
+        tr.world.step(wheels)
+    return extension(tr.world.poses[:, :2], np.arange(n))
+
+
+def test_straightening_opens_a_placed_arc_that_bending_with_its_reaction_leaves_curled():
+    """A constructed curl, not one seed's trajectory: with the reaction only the chain's
+    ends feel a net bend term (0.396 -> 0.487 in 40 s, measured); without it every inner
+    robot drives towards its partners' midpoint (0.396 -> 0.632)."""
+    with_reaction, without = _placed_arc_extension(True), _placed_arc_extension(False)
+    assert with_reaction < 0.52
+    assert without > 0.58
+    assert without - with_reaction > 0.1

@@ -241,6 +241,18 @@ class World:
             v[self._vz[i]] = 0.0
         mujoco.mj_kinematics(self.model, self.data)
 
+    def place(self, poses: np.ndarray) -> None:
+        """Put every robot at ``poses`` (N, 3) x, y (m), yaw (rad), at rest: a constructed
+        initial state (a test's arc, a user's formation) instead of the random placement."""
+        poses = np.asarray(poses, dtype=float)
+        if poses.shape != (self.n, 3):
+            raise ValueError(f"poses of shape {poses.shape}, expected ({self.n}, 3)")
+        q = self.data.qpos
+        for k in range(3):
+            q[self._q[:, k]] = poses[:, k]
+        self.data.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
     @property
     def poses(self) -> np.ndarray:
         """(N, 3) x, y (m), yaw (rad, in [-pi, pi))."""
