@@ -1,7 +1,9 @@
 # Two commands for a fresh machine:
 #   make run    set up .venv (when missing or stale) and run the Fig. 4 scenario end to end
 #   make test   set up .venv (when missing or stale) and run the test suite
-# Set-up also installs the Debian packages headless 3D rendering needs (as root).
+# Set-up also installs the Debian packages headless 3D rendering needs (as root) and compiles
+# the numba kernels into their cache (python -m swarm_mj.precompile), so that no first trial
+# waits for the compiler.
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed
@@ -14,6 +16,7 @@ $(STAMP): pyproject.toml scripts/install-render-deps.sh
 	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --upgrade pip
 	$(VENV)/bin/python -m pip install --quiet -e '.[dev]'
+	$(VENV)/bin/python -m swarm_mj.precompile
 	touch $(STAMP)
 
 run: $(STAMP)
