@@ -103,8 +103,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False, doc="HOME heads for the lowest recruiters' call, not the centre",
         ),
         "follow_timeout": Key(
-            "float", 0.0, low=0.0,
-            doc="alpha: following this long without a request -> leave for 3 s (0 = never)",
+            "float", 20.0, low=0.0,
+            doc="a searching robot that has followed obstacles this long without a request "
+                "leaves for 3 s, homing with its IR ignored (0 = never, the paper's)",
         ),
         "closing_pull": Key(
             "str", "off", choices=("off", "structure", "partners"),

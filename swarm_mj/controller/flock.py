@@ -82,7 +82,7 @@ class MotionParams:
     drive: DriveParams
     call_drift: float = 0.0
     call_guidance: bool = False
-    follow_timeout: float = 0.0
+    follow_timeout: float = 20.0  # s; 0 = never (the paper's search)
     cutoff: float = np.inf  # D, m: connections are no longer than this
     cutoff_band: float = 0.0  # non-link springs fade to 0 over this much below D, m (0 = off)
     structure_ignores_free: bool = False  # robots in the structure feel no free robot's spring
