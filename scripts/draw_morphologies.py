@@ -35,7 +35,7 @@ from swarm_mj.growth import (  # noqa: E402
 )
 from swarm_mj.observe.colors import PORT_RGB  # noqa: E402
 from swarm_mj.seeding import trial_rngs  # noqa: E402
-from swarm_mj.simulation import run_trial  # noqa: E402
+from swarm_mj.sim import run_trial  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

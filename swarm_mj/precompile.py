@@ -18,7 +18,7 @@ def compile_all() -> float:
     from swarm_mj import fpmath  # noqa: F401  (its ufuncs compile on import)
     from swarm_mj.commands.bench import model_trial
     from swarm_mj.config import load_experiment
-    from swarm_mj.simulation import Trial
+    from swarm_mj.sim import Trial
 
     trials = [model_trial(300, overrides=("world.fidelity=planar",))[0],
               model_trial(20, overrides=("world.fidelity=wheeled",))[0],

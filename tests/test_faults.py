@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 
 from swarm_mj.config import load_experiment
-from swarm_mj.faults import DEATH, Faults
 from swarm_mj.growth import DEAD
-from swarm_mj.noise import SensorNoise, Tracker
-from swarm_mj.simulation import Trial, run_trial
+from swarm_mj.sim import Trial, run_trial
+from swarm_mj.sim.camera import Tracker
+from swarm_mj.sim.faults import DEATH, Faults
+from swarm_mj.sim.noise import SensorNoise
 
 ROOT = Path(__file__).parents[1]
 FIG5 = str(ROOT / "experiments" / "fig5_creature.toml")
@@ -117,7 +118,7 @@ def test_mobile_flock_with_latency_and_duplication_keeps_the_link_invariants():
     while trial.sim_time < 40:
         trial.tick()
         assert "a port over capacity" not in trial.growth.consistency_errors()
-    assert trial._phenotype == "match" and trial.growth.consistency_errors() == []
+    assert trial.phenotype == "match" and trial.growth.consistency_errors() == []
 
 
 ALL_ON = ["faults.kill_count=2", "faults.kill_time=3", "faults.kill_from=any",

@@ -8,8 +8,8 @@ import pytest
 
 from swarm_mj.config import load_experiment
 from swarm_mj.errors import UserError
-from swarm_mj.locomotion_metrics import TravelTracker
-from swarm_mj.simulation import run_trial
+from swarm_mj.sim import run_trial
+from swarm_mj.sim.travel import TravelTracker
 
 ROOT = Path(__file__).resolve().parents[1]
 MOVE = ROOT / "experiments" / "move_creature.toml"

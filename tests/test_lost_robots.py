@@ -11,7 +11,7 @@ flock's connections and rests under the springs (measured: both flagged by t = 3
 import numpy as np
 
 from swarm_mj.config import load_experiment
-from swarm_mj.simulation import Trial
+from swarm_mj.sim import Trial
 
 LOST = [18, 19]
 

@@ -8,8 +8,8 @@ import numpy as np
 
 from swarm_mj.config import load_experiment
 from swarm_mj.growth import OPEN, load_genome
-from swarm_mj.simulation import run_trial
-from swarm_mj.tick_edges import closing_pull_pairs
+from swarm_mj.sim import run_trial
+from swarm_mj.sim.edges import closing_pull_pairs
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
 

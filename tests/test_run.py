@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from swarm_mj.config import load_experiment
-from swarm_mj.simulation import run_trial
+from swarm_mj.sim import run_trial
 
 ROOT = Path(__file__).parents[1]
 FIG5 = str(ROOT / "experiments" / "fig5_creature.toml")
@@ -124,7 +124,7 @@ def test_a_run_that_blows_up_says_so_and_keeps_its_results(tmp_path, monkeypatch
 
 def test_the_final_picture_costs_no_frame_per_tick(tmp_path, monkeypatch):
     from swarm_mj.observe.final_picture import FinalPictureObserver
-    from swarm_mj.simulation import Trial
+    from swarm_mj.sim import Trial
 
     calls = []
     real_frame = Trial.frame

@@ -5,7 +5,7 @@ import pytest
 
 from swarm_mj.config import load_experiment
 from swarm_mj.growth.ports import CLOSED, OPEN
-from swarm_mj.simulation import Trial
+from swarm_mj.sim import Trial
 
 
 def trial(home: str) -> Trial:
@@ -22,14 +22,14 @@ def test_home_is_the_flock_the_structure_or_the_recruiters(home):
     inside[[0, 4, 7]] = True
     callers = np.zeros(n, bool)
     callers[7] = True
-    centre = tr._centre(poses, inside, callers)
+    centre = tr.camera.centre(poses, inside, callers)
     want = {"flock": poses[:, :2].mean(axis=0), "structure": poses[[0, 4, 7], :2].mean(axis=0),
             "recruiters": poses[7, :2]}[home]
     assert centre == pytest.approx(want)
     # nobody recruits any more: the recruiters' centre falls back to the structure's
     if home == "recruiters":
         none = np.zeros(n, bool)
-        assert tr._centre(poses, inside, none) == pytest.approx(poses[[0, 4, 7], :2].mean(0))
+        assert tr.camera.centre(poses, inside, none) == pytest.approx(poses[[0, 4, 7], :2].mean(0))
 
 
 def test_searching_robots_head_for_the_structure_with_home_structure():
@@ -59,6 +59,6 @@ def test_home_body_is_the_body_tip_then_the_recruiters():
     g.out_state[:, :] = CLOSED
     g.out_state[7, 0] = OPEN  # robot 7: an open body port (X_out); robot 4: a leg's (Y_out)
     g.out_state[4, 1] = OPEN
-    assert tr._centre(poses, inside, callers) == pytest.approx(poses[7, :2])
+    assert tr.camera.centre(poses, inside, callers) == pytest.approx(poses[7, :2])
     g.out_state[7, 0] = CLOSED  # the body is complete: the leg's recruiter
-    assert tr._centre(poses, inside, callers) == pytest.approx(poses[[4, 7], :2].mean(0))
+    assert tr.camera.centre(poses, inside, callers) == pytest.approx(poses[[4, 7], :2].mean(0))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swarm_mj.shape import chains, extension, link_crossings, shape_metrics
+from swarm_mj.sim.shape import chains, extension, link_crossings, shape_metrics
 
 
 def test_crossing_links_are_counted_once_and_shared_ends_never():

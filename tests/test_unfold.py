@@ -3,7 +3,7 @@
 import numpy as np
 
 from swarm_mj.config import load_experiment
-from swarm_mj.simulation import UNFOLD_HOLD_S, Trial
+from swarm_mj.sim import UNFOLD_HOLD_S, Trial
 
 SMALL = ["genome.params={xN=5,yN=3}", "world.n_robots=20", "world.arena_size=[1.7,1.8]"]
 
@@ -82,7 +82,7 @@ def _placed_arc_extension(reaction: bool, seconds: float = 40.0) -> float:
     (as during growth) or without (``motion.unfold_straighten``)."""
     from swarm_mj.controller import Sensing
     from swarm_mj.controller.bending import chain_triples
-    from swarm_mj.shape import extension
+    from swarm_mj.sim.shape import extension
 
     n, radius, link = 25, 1.0, 0.178
     cfg = load_experiment("experiments/scaling_creature.toml",

@@ -46,7 +46,7 @@ def run_task(task: TrialTask) -> dict:
     never a result under the wrong identity)."""
     from swarm_mj.config import load_experiment
     from swarm_mj.errors import UserError
-    from swarm_mj.simulation import run_trial
+    from swarm_mj.sim import run_trial
 
     try:
         cfg = load_experiment(task.experiment, list(task.overrides), values=task.values)

@@ -7,7 +7,7 @@ Scenes (physics, ir): ``N`` robots in a square arena of side ``0.2 sqrt(N)`` m (
 floor covered), each driven with its own constant random wheel speeds, so robots collide with
 each other and with the walls.
 
-Whole model (``model``): :class:`swarm_mj.simulation.Trial` of an experiment (default
+Whole model (``model``): :class:`swarm_mj.sim.Trial` of an experiment (default
 ``experiments/fig5_creature.toml``) with ``N`` robots in a square arena that keeps the
 experiment's density (fig5: 20 robots on 1.70 x 1.80 m, so 1000 robots on 12.4 x 12.4 m),
 ticked ``--ticks`` times; the wall time of every tick is split by stage.
@@ -89,10 +89,10 @@ def bench_ir(args: argparse.Namespace) -> list[str]:
 
 def model_trial(n: int, experiment: str = DEFAULT_EXPERIMENT, seed: int = 0,
                 overrides: tuple[str, ...] = ()):
-    """A :class:`~swarm_mj.simulation.Trial` of ``experiment`` with ``n`` robots, in a square
+    """A :class:`~swarm_mj.sim.Trial` of ``experiment`` with ``n`` robots, in a square
     arena of the experiment's robot density."""
     from swarm_mj.config import load_experiment
-    from swarm_mj.simulation import Trial
+    from swarm_mj.sim import Trial
 
     base = load_experiment(experiment, list(overrides))
     w, h = base.world.arena_size
@@ -108,57 +108,30 @@ BENCH_SET_KEYS = {"world.n_robots": "--robots", "world.fidelity": "--fidelity",
                   "world.arena_size": "--robots (at the experiment's density)",
                   "world.placement_size": "--robots (the whole arena)"}
 
-#: The stages of ``Trial.tick`` timed by ``bench_model``: (name, owner attribute, method).
-MODEL_STAGES = (("sense", "world", "ir_ranges"),
-                ("nbrhood", None, "pruned_delaunay"),
-                ("growth", "growth", "step"),
-                ("motion", "controller", "step"),
-                ("physics", "world", "step"))
+#: The stages of ``Trial.tick`` (:func:`swarm_mj.sim.build.stages`), as ``bench_model``
+#: prints them: (stage name, column heading); the pipeline times each itself
+#: (``Trial.timings``). "other" is the rest of the tick: the loop functions' hooks.
+MODEL_STAGES = (("sense", "sense"), ("neighbourhood", "nbrhood"), ("growth", "growth"),
+                ("radio", "radio"), ("motion", "motion"), ("actuate", "physics"),
+                ("local_stop", "lstop"))
 
 
 def _time_model(trial, ticks: int) -> tuple[dict[str, float], float, list]:
     """Tick ``trial`` ``ticks`` times; ``(seconds per stage, total seconds, the wheel
     speeds of every tick's World.step)``, and the process CPU seconds of the ticks in
-    ``spent["cpu"]``. The stage
-    functions are wrapped on the instances (and ``pruned_delaunay`` in the simulation
-    module) for the run only; "other" is the rest of ``Trial.tick``."""
+    ``spent["cpu"]``. The stages' seconds are the pipeline's own timings
+    (``Trial.timings``) over these ticks; "other" is the rest of ``Trial.tick``."""
     import numpy as np
 
-    import swarm_mj.simulation as sim
-
-    spent = {name: 0.0 for name, _, _ in MODEL_STAGES}
-
+    before = dict(trial.timings)
     wheel_speeds: list = []
-
-    def timed(name, f):
-        def wrapper(*a, **k):
-            if name == "physics":
-                wheel_speeds.append(np.array(a[0], dtype=float))
-            t0 = time.perf_counter()
-            try:
-                return f(*a, **k)
-            finally:
-                spent[name] += time.perf_counter() - t0
-        return wrapper
-
-    saved = sim.pruned_delaunay
-    for name, owner, attr in MODEL_STAGES:
-        if owner is None:
-            sim.pruned_delaunay = timed(name, saved)
-        else:
-            obj = getattr(trial, owner)
-            setattr(obj, attr, timed(name, getattr(obj, attr)))
-    try:
-        c0, t0 = time.process_time(), time.perf_counter()
-        for _ in range(ticks):
-            trial.tick()
-        total = time.perf_counter() - t0
-        cpu = time.process_time() - c0
-    finally:
-        sim.pruned_delaunay = saved
-        for _, owner, attr in MODEL_STAGES:
-            if owner is not None:
-                delattr(getattr(trial, owner), attr)
+    c0, t0 = time.process_time(), time.perf_counter()
+    for _ in range(ticks):
+        trial.tick()
+        wheel_speeds.append(np.array(trial.last_state.wheels, dtype=float))
+    total = time.perf_counter() - t0
+    cpu = time.process_time() - c0
+    spent = {name: trial.timings[name] - before[name] for name, _ in MODEL_STAGES}
     spent["other"] = total - sum(spent.values())
     spent["cpu"] = cpu
     return spent, total, wheel_speeds
@@ -229,7 +202,7 @@ def measure_model(n: int, fidelity: str, experiment: str = DEFAULT_EXPERIMENT,
     spent, total, wheel_speeds = _time_model(trial, ticks)
     bare = bare_physics_seconds(world, start, wheel_speeds)
     sim = ticks * world.cfg.control_period
-    names = [name for name, _, _ in MODEL_STAGES] + ["other"]
+    names = [name for name, _ in MODEL_STAGES] + ["other"]
     return {
         "n": n, "fidelity": fidelity, "arena_m": round(side, 4), "ticks": ticks,
         "robot_s_per_s": n * sim / total,
@@ -251,13 +224,14 @@ def bench_model(args: argparse.Namespace):
     lines as each figure is measured."""
     import json
 
-    names = [name for name, _, _ in MODEL_STAGES] + ["other"]
+    names = [name for name, _ in MODEL_STAGES] + ["other"]
+    heads = [head for _, head in MODEL_STAGES] + ["other"]
     if not args.json:
         yield (f"whole model (Trial.tick of {args.experiment}, {args.ticks} ticks after "
                f"{args.warmup} warm-up; ms per tick by stage; cpu = process CPU ms per tick; "
                "ratio = total / bare mj_step loop):")
         yield ("  " + f"{'fidelity':8} {'N':>6} {'arena m':>7} {'build s':>7} {'comp s':>6} "
-               + " ".join(f"{n:>7}" for n in names) + f" {'total':>7} {'cpu':>7} {'robot-s/s':>9} "
+               + " ".join(f"{h:>7}" for h in heads) + f" {'total':>7} {'cpu':>7} {'robot-s/s':>9} "
                f"{'ratio':>5} {'links':>5} {'maxrss MB':>9}")
     for fidelity in args.fidelity:
         for n in args.robots:

@@ -58,7 +58,7 @@ CASES = _cases()
 
 
 def tick_state_bytes(trial) -> bytes:
-    """The whole state of ``trial`` (a :class:`~swarm_mj.simulation.Trial`) after a tick, as
+    """The whole state of ``trial`` (a :class:`~swarm_mj.sim.Trial`) after a tick, as
     bytes: physics ``qpos`` and ``qvel``, growth, controller, floods, local stop, faults."""
     import numpy as np
 
@@ -76,7 +76,7 @@ def tick_state_bytes(trial) -> bytes:
 def run_case(case: Case) -> tuple[str, int, str, str]:
     """``(name, ticks, phenotype, sha256 hex)`` of one case."""
     from swarm_mj.config import load_experiment
-    from swarm_mj.simulation import run_trial
+    from swarm_mj.sim import run_trial
 
     h = hashlib.sha256()
     ticks = 0

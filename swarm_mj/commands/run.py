@@ -54,7 +54,7 @@ def main(args: argparse.Namespace) -> int:
     from swarm_mj.config import load_experiment
     from swarm_mj.observe.factory import observers_from_args
     from swarm_mj.seeding import check_seed
-    from swarm_mj.simulation import print_progress, run_trial
+    from swarm_mj.sim import print_progress, run_trial
 
     seed = check_seed(args.seed)
     overrides = list(args.overrides)

@@ -166,7 +166,7 @@ def open_mujoco(args: argparse.Namespace) -> int:
     import mujoco.viewer
 
     from swarm_mj.observe.video3d import LIGHT_SCALE, decorate_scene
-    from swarm_mj.simulation import Trial
+    from swarm_mj.sim import Trial
 
     trial = Trial(cfg, seed)
     scene = trial.scene_info()

@@ -1,7 +1,7 @@
 """The per-robot controller's motion part: springs, search, wheel speeds.
 
 The growth part (genome, links, gradients) is :mod:`swarm_mj.growth`; the
-simulator (:mod:`swarm_mj.simulation`) runs both each tick.
+simulator (:mod:`swarm_mj.sim`) runs both each tick.
 """
 
 from swarm_mj.controller.drive import DriveParams

@@ -1,6 +1,6 @@
 """The robot-local stop: each robot decides by itself that it is done.
 
-The simulator's stop rule (:func:`swarm_mj.simulation.run_trial`) knows every robot's
+The simulator's stop rule (:func:`swarm_mj.sim.run_trial`) knows every robot's
 ports and positions; no robot does. Here every robot judges from its own view only:
 
 - its connections closer than ``near`` (which robots, m) are the same as last tick
@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj import tick_kernels
+from swarm_mj.controller import local_stop_kernels
 
 _MIX1 = np.uint64(0x9E3779B97F4A7C15)
 _MIX2 = np.uint64(0xC2B2AE3D27D4EB4F)
@@ -94,7 +94,7 @@ class LocalStop:
         hold_ticks: quiet ticks after which a robot is done (>= 1).
         max_move: how far a quiet robot may drift from where its quiet period began, m.
         near: only connections shorter than this count as its neighbourhood, m.
-        compiled: :meth:`update` runs the kernel ``tick_kernels.local_stop_update``
+        compiled: :meth:`update` runs the kernel ``local_stop_kernels.local_stop_update``
             (False: :meth:`update_numpy`, its reference; the same results).
     """
 
@@ -133,7 +133,7 @@ class LocalStop:
             self._track = np.repeat(pos[None], self.hold + 1, axis=0)
         self._ticks += 1
         near2, move2 = self.near * self.near, self.max_move * self.max_move
-        return tick_kernels.local_stop_update(
+        return local_stop_kernels.local_stop_update(
             e, lk, ins, outs, pos, near2 * (1.0 - 1e-9), near2 * (1.0 + 1e-9), self.near,
             *self._last, has_last, self._track, self._ticks, self.hold,
             move2 * (1.0 - 1e-9), move2 * (1.0 + 1e-9), self.max_move, self.quiet)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_mj import fpmath
-from swarm_mj.shape import segments_cross
+from swarm_mj.growth.geometry import segments_cross
 
 #: ``id``: round-robin in id order (the paper's); ``clearance`` and ``outward``: by position.
 RECRUIT_ORDERS = ("id", "clearance", "outward")
@@ -121,7 +121,7 @@ def crosses_links(rel: np.ndarray, seg_a: np.ndarray, seg_b: np.ndarray) -> np.n
     Returns:
         (K,) bool: the segment from the origin to ``rel[k]`` properly crosses one of the
         M links (each one's ends strictly on opposite sides of the other's line, as
-        :func:`swarm_mj.shape.link_crossings` counts them). O(K M).
+        :func:`swarm_mj.sim.shape.link_crossings` counts them). O(K M).
     """
     p = np.asarray(rel, dtype=float).reshape(-1, 2)
     a = np.asarray(seg_a, dtype=float).reshape(-1, 2)

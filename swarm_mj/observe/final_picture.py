@@ -236,7 +236,7 @@ def _draw_panel(panel, scene: SceneInfo, frame: Frame | None, overlay: Overlay,
 
 def _layout_line(frame: Frame | None) -> str:
     """The structure's layout as one line (``link crossings 0, body extension 0.87``), from
-    the frame's shape metrics (:mod:`swarm_mj.shape`); "" when the frame has none."""
+    the frame's shape metrics (:mod:`swarm_mj.sim.shape`); "" when the frame has none."""
     if frame is None or "link_crossings" not in frame.metrics:
         return ""
     parts = [f"link crossings {int(frame.metrics['link_crossings'])}"]

@@ -10,7 +10,7 @@ from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels
 from swarm_mj.controller.flock import FlockController, directed_edges
 from swarm_mj.controller.local_stop import shorter_than
 from swarm_mj.growth.neighbourhood import unique_pairs
-from swarm_mj.tick_edges import linked_edges, motion_edges
+from swarm_mj.sim.edges import linked_edges, motion_edges
 from swarm_mj.world import raycast
 
 

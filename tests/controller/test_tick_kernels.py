@@ -1,4 +1,4 @@
-"""The compiled kernels of the tick's bookkeeping (swarm_mj/tick_kernels.py) give exactly
+"""The compiled kernels of the tick's bookkeeping (swarm_mj/sim/kernels.py) give exactly
 what the numpy functions they stand for give: the floods of the flag and the call, the
 spring pairs and their linked flags, the settled test's open ports, and the robot-local
 stop over sequences of ticks."""
@@ -8,7 +8,7 @@ import pytest
 
 from swarm_mj.controller.local_stop import LocalStop
 from swarm_mj.growth.neighbourhood import unique_pairs
-from swarm_mj.tick_edges import (
+from swarm_mj.sim.edges import (
     callers_of,
     flood_calls,
     flood_flags,
@@ -19,7 +19,7 @@ from swarm_mj.tick_edges import (
     open_pairs_left_numpy,
     spring_edges,
 )
-from swarm_mj.tick_kernels import mean_xy
+from swarm_mj.sim.kernels import mean_xy
 
 
 def random_edges(rng, n, sorted_distinct=True):

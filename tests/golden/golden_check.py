@@ -10,7 +10,7 @@ import platform
 
 import pytest
 
-from swarm_mj.simulation import versions
+from swarm_mj.sim import versions
 
 REGENERATE = ".venv/bin/python tests/golden/regenerate.py"
 

@@ -8,7 +8,7 @@
   the whole state after every tick), compared by ``tests/test_portable.py`` with numpy's
   CPU-dispatched functions made to raise.
 
-Both record the versions they depend on (:func:`swarm_mj.simulation.versions`) and the
+Both record the versions they depend on (:func:`swarm_mj.sim.versions`) and the
 platform; :mod:`golden_check` refuses to compare hashes made with other versions.
 """
 
@@ -17,7 +17,7 @@ import platform
 from pathlib import Path
 
 from swarm_mj.config import load_experiment
-from swarm_mj.simulation import run_trial
+from swarm_mj.sim import run_trial
 
 ROOT = Path(__file__).parents[2]
 HERE = Path(__file__).parent
@@ -42,7 +42,7 @@ def run_case(name: str, seed: int, fidelity: str) -> dict:
 
 def provenance() -> dict:
     """What a golden hash depends on: the machine's architecture and the versions."""
-    from swarm_mj.simulation import versions
+    from swarm_mj.sim import versions
 
     return {"machine": platform.machine(), "platform": platform.platform(),
             "versions": versions()}

@@ -23,7 +23,7 @@ def test_model_json_has_the_keys(capsys, fidelity):
         r = json.loads(line)
         assert KEYS <= set(r)
         assert (r["n"], r["fidelity"]) == (n, fidelity)
-        assert set(r["stages"]) == {s for s, _, _ in MODEL_STAGES} | {"other"}
+        assert set(r["stages"]) == {s for s, _ in MODEL_STAGES} | {"other"}
         assert all(v >= 0 for k, v in r["stages"].items() if k != "other")
         assert r["ms_per_tick"] == pytest.approx(sum(r["stages"].values()))
         assert r["robot_s_per_s"] == pytest.approx(n * 0.1 / (r["ms_per_tick"] / 1e3))

@@ -25,6 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_mj import fpmath
+from swarm_mj.sim.edges import linked_edges
+from swarm_mj.sim.loop import LoopFunction, TickInfo, TickState
 
 
 class TravelTracker:
@@ -133,3 +135,59 @@ class TravelTracker:
             "locomotion_success": self.success(),
             **objects,
         }
+
+
+class Travel(LoopFunction):
+    """A goal (``[locomotion]``) as a loop function: the leaders steer towards it once it
+    is lit (:class:`~swarm_mj.controller.locomotion.Locomotion`, whose travel velocities
+    the controller adds to the springs), and :class:`TravelTracker` measures the travel
+    from then on; the run ends when the travel is reached or its time is up.
+
+    The goal is lit at the start of the run (``locomotion.start = "always"``) or when the
+    grown structure is settled and still (:class:`~swarm_mj.sim.stop_rule.StopRule`).
+    """
+
+    def __init__(self, loco, tracker: TravelTracker, start: str):
+        self.loco, self.tracker, self.start_mode = loco, tracker, start
+        self.done = False
+        self._events: list[str] = []
+
+    @property
+    def started(self) -> bool:
+        return self.tracker.started
+
+    def start(self, trial) -> None:
+        if self.start_mode == "always":
+            self.light(trial)
+
+    def light(self, trial) -> None:
+        """Light the goal: the leaders start steering and the tracker starts measuring."""
+        self.loco.active = True
+        self.tracker.start(trial.sim_time, trial.world.poses, trial.growth.in_structure(),
+                           trial.growth.links())
+
+    def pre_motion(self, trial, s: TickState) -> None:
+        s.travel = self.loco.step(s.poses, trial.roles, s.inside,
+                                  s.edges[linked_edges(s.edges, s.links, trial.n)],
+                                  trial.object_poses())
+
+    def post_step(self, trial, info: TickInfo) -> None:
+        self._events = []
+        if not self.tracker.started:
+            return
+        t = trial.sim_time
+        self.tracker.record(t, trial.world.poses, trial.growth.links(), info.phenotype,
+                            trial.object_poses())
+        self.done = self.tracker.reached() or self.tracker.over(t)
+        if self.done:
+            self._events.append(f"stop: travel over at t={t:.1f}s")
+
+    def finished(self) -> bool:
+        return self.done
+
+    def events(self) -> list[str]:
+        return self._events
+
+    def report(self, record) -> None:
+        record.travel = self.tracker.metrics()
+        record.completed = record.completed and self.tracker.success()

@@ -3,7 +3,7 @@ links, between the growth and the motion controller: the pairs that carry spring
 connections between linked robots, the closing links' pulls, and the one-hop floods of the
 structure flag and the recruiters' call, and whether a port type can still make a link.
 No MuJoCo. :func:`spring_edges`, :func:`floods` and :func:`open_pairs_left` run the
-compiled kernels of :mod:`swarm_mj.tick_kernels`; the numpy functions they stand for
+compiled kernels of :mod:`swarm_mj.sim.kernels`; the numpy functions they stand for
 (:func:`motion_edges` with :func:`linked_edges`; :func:`flood_flags`, :func:`callers_of`
 and :func:`flood_calls`; :func:`open_pairs_left_numpy`) stay beside them as references.
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj import tick_kernels
+import swarm_mj.sim.kernels as kernels
 from swarm_mj.growth import OPEN
 from swarm_mj.growth.neighbourhood import unique_pairs
 
@@ -121,7 +121,7 @@ def floods(flags: np.ndarray, calls: np.ndarray, radio: np.ndarray, seed: int,
     """``(flood_flags(flags, radio, seed), flood_calls(calls, radio, callers), callers)``
     with ``callers = callers_of(inside, silent, out_state)``, by one kernel. ``flags``,
     ``inside``, ``silent`` (N,) bool, ``calls`` (N,) int, ``radio`` (E, 2) int."""
-    return tick_kernels.floods(
+    return kernels.floods(
         np.ascontiguousarray(flags, dtype=bool), np.ascontiguousarray(calls, dtype=np.int64),
         np.ascontiguousarray(radio, dtype=np.int64).reshape(-1, 2), int(seed),
         np.ascontiguousarray(inside, dtype=bool), np.ascontiguousarray(silent, dtype=bool),
@@ -135,7 +135,7 @@ def spring_edges(near: np.ndarray, tied: np.ndarray, n: int) -> tuple[np.ndarray
     empty, else by those two functions."""
     if len(tied) and isinstance(near, np.ndarray) and near.dtype == np.int64 \
             and near.ndim == 2 and near.shape[1] == 2:
-        ok, pairs, linked = tick_kernels.spring_pairs(
+        ok, pairs, linked = kernels.spring_pairs(
             np.ascontiguousarray(near), np.ascontiguousarray(tied, dtype=np.int64))
         if ok:
             return pairs, linked
@@ -162,7 +162,7 @@ def open_pairs_left_numpy(inside: np.ndarray, silent: np.ndarray, in_state: np.n
 def open_pairs_left(inside: np.ndarray, silent: np.ndarray, in_state: np.ndarray,
                     out_state: np.ndarray, closing: np.ndarray) -> bool:
     """:func:`open_pairs_left_numpy` by a kernel (the same answer)."""
-    return bool(tick_kernels.open_pairs_left(
+    return bool(kernels.open_pairs_left(
         np.ascontiguousarray(inside, dtype=bool), np.ascontiguousarray(silent, dtype=bool),
         np.ascontiguousarray(in_state, dtype=np.int8),
         np.ascontiguousarray(out_state, dtype=np.int8),

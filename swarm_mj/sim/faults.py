@@ -2,8 +2,9 @@
 
 One :class:`Faults` per trial, built from the ``[faults]`` section and the trial's
 ``"faults"`` random stream (who is hit is drawn from it, nothing else is). Every tick the
-simulator calls :meth:`Faults.step` with the time and who is in the structure; it returns
-the faults that strike in this tick. The state it keeps, all ``(N,)`` bool:
+loop function :class:`FaultsLoop` calls :meth:`Faults.step` (through :func:`strike`) with
+the time and who is in the structure; it returns the faults that strike in this tick.
+The state it keeps, all ``(N,)`` bool:
 
 * ``dead``: sends and answers nothing, wheels stopped; its body stays as an obstacle
   unless ``faults.remove_dead`` (then the simulator parks it outside the arena);
@@ -28,6 +29,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from swarm_mj.sim.loop import LoopFunction, TickInfo, TickState
+from swarm_mj.sim.stop_rule import round_time
 
 KILL_FROM = ("structure", "free", "any", "seed")
 #: Fault kinds as they appear in events and metrics.
@@ -153,3 +157,41 @@ def strike(faults: Faults, t: float, growth, world) -> list[Fault]:
         if f.kind == DEATH and faults.remove_dead:
             world.park(f.robot)
     return new
+
+
+class FaultsLoop(LoopFunction):
+    """Faults as a loop function: they strike before the tick's stages, stalled and dead
+    robots' wheels stop before the physics, a fault still to come (or its repair under way)
+    keeps the structure from counting as settled, and ``t_repaired_s`` is the first time
+    the structure matched again after the last fault.
+
+    Args:
+        faults: the trial's :class:`Faults`; growth: its :class:`~swarm_mj.growth.Growth`;
+            world: its :class:`~swarm_mj.world.World`.
+    """
+
+    def __init__(self, faults: Faults, growth, world):
+        self.faults, self.growth, self.world = faults, growth, world
+        self.faulted = False
+        self.t_repaired: float | None = None
+
+    def pre_step(self, trial, s: TickState) -> None:
+        if self.faults.enabled:
+            s.struck = strike(self.faults, s.t, self.growth, self.world)
+
+    def pre_actuate(self, trial, s: TickState) -> None:
+        if self.faults.enabled:
+            s.wheels[self.faults.frozen] = 0.0
+
+    def holds_open(self, trial) -> bool:
+        return self.faults.enabled and (self.faults.to_come or self.growth.repair_pending())
+
+    def post_step(self, trial, info: TickInfo) -> None:
+        if info.faults:  # repaired = match again after the last fault
+            self.faulted, self.t_repaired = True, None
+        if self.faulted and info.phenotype == "match" and self.t_repaired is None:
+            self.t_repaired = trial.sim_time
+
+    def report(self, record) -> None:
+        record.faults = self.faults.summary()
+        record.t_repaired_s = round_time(self.t_repaired)

@@ -1,12 +1,12 @@
-"""Compiled kernels of the tick's bookkeeping (:meth:`swarm_mj.simulation.Trial.tick`):
+"""Compiled kernels of the tick's bookkeeping (the stages of :mod:`swarm_mj.sim.stages`):
 the floods of the structure flag and the recruiters' call, the spring pairs and their
-linked flags, the settled test, the flock's centre and the robot-local stop. Each gives
-exactly what the numpy function it stands for gives (:mod:`swarm_mj.tick_edges`,
-``Trial.settled`` and ``Trial._centre``,
-:meth:`~swarm_mj.controller.local_stop.LocalStop.update_numpy`); the numpy versions stay as
-the references (``tests/controller/test_tick_kernels.py``).
+linked flags, the settled test and the flock's centre. Each gives exactly what the numpy
+function it stands for gives (:mod:`swarm_mj.sim.edges`, the growth stage's settled test
+and :meth:`swarm_mj.sim.camera.Camera.centre`); the numpy versions stay as the references
+(``tests/controller/test_tick_kernels.py``). The robot-local stop's kernel is the
+controller's: :mod:`swarm_mj.controller.local_stop_kernels`.
 
-Conventions as in :mod:`swarm_mj.tick_edges`: ``edges`` (E, 2) int64 rows i < j;
+Conventions as in :mod:`swarm_mj.sim.edges`: ``edges`` (E, 2) int64 rows i < j;
 ``links`` (L, 3) int64 rows ``(parent, child, port)``; N robots; P ports.
 """
 
@@ -14,12 +14,6 @@ from __future__ import annotations
 
 import numba
 import numpy as np
-
-_MIX1 = np.uint64(0x9E3779B97F4A7C15)
-_MIX2 = np.uint64(0xC2B2AE3D27D4EB4F)
-_ONE = np.uint64(1)
-_S29 = np.uint64(29)
-_S31 = np.uint64(31)
 
 
 @numba.njit(cache=True)
@@ -166,97 +160,3 @@ def mean_xy(poses):
     out[0] = sx / poses.shape[0]
     out[1] = sy / poses.shape[0]
     return out
-
-
-@numba.njit(cache=True)
-def _mix(x, m):
-    """``local_stop._mix`` of one non-negative int: splitmix64's finaliser."""
-    z = (np.uint64(x) + _ONE) * m
-    z ^= z >> _S31
-    z *= _MIX2
-    z ^= z >> _S29
-    return z
-
-
-@numba.njit(cache=True)
-def _shorter(dx, dy, lo2, hi2, limit):
-    """``local_stop.shorter_than`` of one vector: ``np.hypot(dx, dy) < limit``, decided by
-    the squared length outside ``[lo2, hi2]`` (``limit ** 2`` times ``1 -+ 1e-9``)."""
-    q = dx * dx + dy * dy
-    if q < lo2:
-        return True
-    if q > hi2:
-        return False
-    return np.hypot(dx, dy) < limit  # also NaN and overflow
-
-
-@numba.njit(cache=True)
-def local_stop_update(edges, links, in_state, out_state, pos, near_lo2, near_hi2, near,
-                      last_nbrs, last_mine, last_in, last_out, has_last, track, ticks, hold,
-                      move_lo2, move_hi2, max_move, quiet):
-    """One tick of :meth:`~swarm_mj.controller.local_stop.LocalStop.update`, in place.
-
-    Args:
-        edges: (E, 2) int64; links: (L, 3) int64; in_state, out_state: (N, P) int8;
-            pos: (N, 2) m.
-        near_lo2, near_hi2, near: the thresholds of ``shorter_than(..., near)``.
-        last_nbrs, last_mine: (N, 3) uint64, last_in, last_out (N, P) int8: last tick's
-            signatures and ports, overwritten with this tick's; ``has_last``: there was a
-            last tick (else every robot changed).
-        track: (hold + 1, N, 2) ring of positions; ``ticks``: this tick's count (>= 1).
-        move_lo2, move_hi2, max_move: the thresholds of ``shorter_than(..., max_move)``.
-        quiet: (N,) int64 quiet ticks, updated.
-
-    Returns:
-        (N,) bool: the robots that are done.
-    """
-    n = pos.shape[0]
-    nbrs = np.zeros((n, 3), dtype=np.uint64)
-    for e in range(edges.shape[0]):
-        a, b = edges[e, 0], edges[e, 1]
-        if not _shorter(pos[a, 0] - pos[b, 0], pos[a, 1] - pos[b, 1], near_lo2, near_hi2,
-                        near):
-            continue
-        nbrs[a, 0] += _ONE
-        nbrs[a, 1] += _mix(b, _MIX1)
-        nbrs[a, 2] += _mix(b, _MIX2)
-        nbrs[b, 0] += _ONE
-        nbrs[b, 1] += _mix(a, _MIX1)
-        nbrs[b, 2] += _mix(a, _MIX2)
-    mine = np.zeros((n, 3), dtype=np.uint64)
-    p2 = 2 * max(1, in_state.shape[1])
-    for r in range(links.shape[0]):
-        a, b, k = links[r, 0], links[r, 1], links[r, 2]
-        x = b * p2 + 2 * k
-        mine[a, 0] += _ONE
-        mine[a, 1] += _mix(x, _MIX1)
-        mine[a, 2] += _mix(x, _MIX2)
-        x = a * p2 + 2 * k + 1
-        mine[b, 0] += _ONE
-        mine[b, 1] += _mix(x, _MIX1)
-        mine[b, 2] += _mix(x, _MIX2)
-    slot = ticks % (hold + 1)
-    then_slot = (ticks - hold) % (hold + 1)
-    done = np.zeros(n, dtype=np.bool_)
-    for i in range(n):
-        changed = not has_last
-        for c in range(3):
-            if nbrs[i, c] != last_nbrs[i, c] or mine[i, c] != last_mine[i, c]:
-                changed = True
-            last_nbrs[i, c] = nbrs[i, c]
-            last_mine[i, c] = mine[i, c]
-        for c in range(in_state.shape[1]):
-            if in_state[i, c] != last_in[i, c]:
-                changed = True
-            last_in[i, c] = in_state[i, c]
-        for c in range(out_state.shape[1]):
-            if out_state[i, c] != last_out[i, c]:
-                changed = True
-            last_out[i, c] = out_state[i, c]
-        track[slot, i, 0] = pos[i, 0]
-        track[slot, i, 1] = pos[i, 1]
-        still = _shorter(pos[i, 0] - track[then_slot, i, 0], pos[i, 1] - track[then_slot, i, 1],
-                         move_lo2, move_hi2, max_move)
-        quiet[i] = 0 if changed else quiet[i] + 1
-        done[i] = quiet[i] >= hold and still
-    return done

@@ -1,0 +1,139 @@
+"""A trial's parts, built from its config and seed: the world, the growth protocol, the
+camera, the controller, the stages of a tick and the loop functions.
+
+:func:`stages` gives the tick's stages in order; :func:`loop_functions` the loop functions
+an experiment's config asks for, in the order their hooks run. A new experiment feature is
+a new :class:`~swarm_mj.sim.loop.LoopFunction` registered in :func:`loop_functions`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarm_mj.config import ExperimentConfig
+from swarm_mj.controller import DriveParams, MotionParams
+from swarm_mj.errors import UserError
+from swarm_mj.growth import Growth
+
+
+def build_world(cfg: ExperimentConfig, rng: np.random.Generator):
+    """The MuJoCo world of the config's ``[world]`` section; its errors name the
+    experiment file."""
+    from swarm_mj.world import World, WorldConfig  # imports MuJoCo
+
+    w = cfg.world
+    try:
+        return World(
+            WorldConfig(
+                n_robots=w.n_robots, fidelity=w.fidelity, arena_size=tuple(w.arena_size),
+                walls=w.walls, obstacles=tuple(w.obstacles),
+                placement_size=tuple(w.placement_size) or None, ir_range=w.ir_range,
+                control_period=w.control_period, objects=tuple(cfg.objects.items),
+            ),
+            rng,
+        )
+    except UserError as err:  # name the experiment file, not "config"
+        raise UserError(cfg.source, err.where, err.found, err.expected) from None
+
+
+def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
+    """The growth protocol of every robot, with the recruitment keys of ``[motion]`` and
+    the repair timeout in ticks."""
+    w, mo = cfg.world, cfg.motion
+    repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
+    return Growth(genome, w.n_robots, medium, seed_agent=seed_robot,
+                  repair_timeout=repair_steps, recruit_order=mo.recruit_order,
+                  recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
+                  else np.pi,
+                  recruit_patience=int(round(mo.recruit_patience / w.control_period)),
+                  recruit_no_cross=mo.recruit_no_cross,
+                  branch_side=mo.branch_side)
+
+
+def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
+    """The controller's parameters: ``[motion]``, the cutoff D and the robot's sensors and
+    drive."""
+    m, mo = cfg.medium, cfg.motion
+    return MotionParams(
+        springs=mo.springs, search=mo.search, k_att=mo.k_att, L_att=mo.L_att,
+        k_rep=mo.k_rep, L_rep=mo.L_rep, gain=mo.gain, speed_max=mo.speed_max,
+        search_speed=mo.search_speed, follow_distance=mo.follow_distance,
+        wait_time=mo.wait_time, call_drift=mo.call_drift,
+        call_guidance=mo.call_guidance, follow_timeout=mo.follow_timeout,
+        cutoff=m.cutoff, cutoff_band=mo.cutoff_band,
+        structure_ignores_free=mo.structure_ignores_free,
+        structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
+        contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
+        structure_L_rep=mo.structure_L_rep,
+        control_period=cfg.world.control_period,
+        ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
+        robot_radius=world.robot_radius,
+        drive=DriveParams(world.wheel_radius, world.axle_track, world.max_wheel_speed,
+                          mo.turn_gain, mo.deadband),
+    )
+
+
+def locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
+    """The :class:`~swarm_mj.controller.locomotion.Locomotion` of ``[locomotion]``, or None
+    when it is off (no goal). ``robot_radius`` m."""
+    lo = cfg.locomotion
+    if not lo.goal:
+        return None
+    from swarm_mj.controller.locomotion import Locomotion, LocomotionParams
+    from swarm_mj.growth.roles import role_code
+    from swarm_mj.world.objects import footprint_radius
+
+    items = cfg.objects.items
+    return Locomotion(LocomotionParams(
+        np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
+        lo.arrive_radius, steer=lo.steer, carry=lo.carry,
+        carry_turn=float(np.radians(lo.carry_turn)), approach=lo.approach,
+        square=lo.square,
+        object_radius=footprint_radius(items[0]) if items else 0.0,
+        contact=footprint_radius(items[0]) + robot_radius + 0.02 if items else 0.0), n)
+
+
+def stages(trial) -> list:
+    """The stages of a tick of ``trial``, in order (:mod:`swarm_mj.sim.stages`)."""
+    from swarm_mj.sim.motion import Motion
+    from swarm_mj.sim.stages import (
+        Actuate,
+        GrowthStep,
+        LocalStopStage,
+        Neighbourhood,
+        Radio,
+        Sense,
+    )
+
+    cfg, g = trial.cfg, trial.growth
+    radio = Radio(g, trial.n)
+    return [Sense(trial.world, trial.camera, trial.sensor_noise),
+            Neighbourhood(cfg.medium.cutoff), GrowthStep(g, trial.genome, trial.target), radio,
+            Motion(cfg.motion, cfg.medium.cutoff, trial.genome, g, radio, trial.camera,
+                   trial.controller, trial.memory, trial.sensor_noise),
+            Actuate(trial.world), LocalStopStage(trial.local_stop, g, trial.world)]
+
+
+def loop_functions(trial) -> list:
+    """The loop functions of ``trial``'s experiment, in the order their hooks run."""
+    from swarm_mj.sim.faults import FaultsLoop
+    from swarm_mj.sim.stop_rule import Milestones, StopRule
+    from swarm_mj.sim.travel import Travel, TravelTracker
+    from swarm_mj.sim.unfolding import Unfolding
+
+    cfg = trial.cfg
+    mo, lo, w = cfg.motion, cfg.locomotion, cfg.world
+    out = [FaultsLoop(trial.faults, trial.growth, trial.world)]
+    if mo.unfold:
+        out.append(Unfolding(mo.unfold_straighten, w.control_period))
+    travel = None
+    loco = locomotion(cfg, trial.genome, trial.n, trial.world.robot_radius)
+    if loco is not None:
+        goals = cfg.objects.goals
+        # the pushed object is judged in the first goal zone (steer = "object" only)
+        zone = goals[0] if goals and cfg.objects.items and lo.steer == "object" else None
+        travel = Travel(loco, TravelTracker(loco.params.goal, lo.travel, lo.min_match,
+                                            lo.duration, zone=zone), lo.start)
+        out.append(travel)
+    out += [Milestones(), StopRule(cfg.stop, w.control_period, trial.world.poses, travel)]
+    return out
