@@ -1,8 +1,9 @@
 """The growth protocol's vocabulary and per-agent records (:mod:`swarm_mj.growth.engine`).
 
-Message kinds, handshake roles, and the dataclasses an agent keeps about itself: its
-links and pending handshake (:class:`AgentLinks`, :class:`Pending`), the row views of the
-engine arrays that belong to it (:class:`AgentView`), and what one step did
+Message kinds (the handshake's, ``GRAD``, and self-repair's ``BEAT`` and ``RELEASE``,
+:mod:`swarm_mj.growth.repair`), handshake roles, and the dataclasses an agent keeps about
+itself: its links and pending handshake (:class:`AgentLinks`, :class:`Pending`), the row
+views of the engine arrays that belong to it (:class:`AgentView`), and what one step did
 (:class:`StepReport`).
 """
 
@@ -13,10 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from swarm_mj.growth.ports import UNDEFINED
-from swarm_mj.growth.repair import BEAT, RELEASE
 
 REQUEST, ACCEPT, REFUSE, CONFIRM, ABORT, GRAD = (
     "REQUEST", "ACCEPT", "REFUSE", "CONFIRM", "ABORT", "GRAD")
+BEAT, RELEASE = "BEAT", "RELEASE"  # self-repair's two kinds (swarm_mj.growth.repair)
 RESOLUTIONS = (ACCEPT, REFUSE, CONFIRM, ABORT)
 NOT_HANDSHAKE = (GRAD, BEAT, RELEASE)
 RECRUITER, ACCEPTOR = "recruiter", "acceptor"

@@ -31,11 +31,13 @@ from swarm_mj.growth.agents import (
     ABORT,
     ACCEPT,
     ACCEPTOR,
+    BEAT,
     CONFIRM,
     GRAD,
     NOT_HANDSHAKE,
     RECRUITER,
     REFUSE,
+    RELEASE,
     REQUEST,
     RESOLUTIONS,
     AgentLinks,
@@ -68,7 +70,7 @@ from swarm_mj.growth.recruit_order import (
     outward_order,
     without_crossings,
 )
-from swarm_mj.growth.repair import BEAT, IN, RELEASE, Repair
+from swarm_mj.growth.repair import IN, Repair
 
 
 class Growth(GrowthChecks):

@@ -38,15 +38,52 @@ link it starts counting from then. No MuJoCo here.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
+from swarm_mj.growth.agents import BEAT, RELEASE, AgentLinks, Pending
 from swarm_mj.growth.ports import BUSY, OPEN
 
 if TYPE_CHECKING:  # pragma: no cover
-    from swarm_mj.growth.engine import Growth
+    import numpy as np
 
-BEAT, RELEASE = "BEAT", "RELEASE"
+    from swarm_mj.growth.genome import Genome
+
 IN, OUT = "in", "out"  # which side of the link the agent is on: child (in) or parent (out)
+
+
+class RepairHost(Protocol):
+    """What the repair rules read and write of the engine that runs them (a
+    :class:`~swarm_mj.growth.engine.Growth`): the rows and records of the agents they
+    apply to, and the medium through :meth:`send`."""
+
+    genome: Genome
+    silent: np.ndarray  # (N,) bool
+    in_state: np.ndarray  # (N, P) int8
+    out_state: np.ndarray  # (N, P) int8
+    in_count: np.ndarray  # (N, P) int32
+    out_count: np.ndarray  # (N, P) int32
+    events: list[str]
+
+    def agent(self, i: int) -> AgentLinks:
+        """The protocol record of agent ``i``."""
+
+    def pending(self) -> dict[int, Pending]:
+        """Agent -> its pending handshake, for the agents that have one."""
+
+    def child_agents(self) -> set[int]:
+        """Agents holding at least one in-link."""
+
+    def linked_agents(self) -> set[int]:
+        """Agents holding at least one link (either side)."""
+
+    def send(self, now: int, kind: str, src: int, dst: int, port: int, rid: int, value=0):
+        """Hand one message from ``src`` to the medium."""
+
+    def links_changed(self, i: int) -> None:
+        """Keep the engine's indexes right after agent ``i``'s links changed."""
+
+    def reset_agent(self, i: int) -> None:
+        """Agent ``i`` takes the genome's initial state of a non-seed agent (no links)."""
 
 
 class Repair:
@@ -73,7 +110,7 @@ class Repair:
                 self.dissolved)
 
     # ------------------------------------------------------------------ per step
-    def beats(self, g: Growth, now: int) -> None:
+    def beats(self, g: RepairHost, now: int) -> None:
         """Every live child sends a heartbeat to each of its parents; every live closing
         recruiter one to each of its closing children (no gradient travels there)."""
         for i in sorted(g.child_agents()):
@@ -90,7 +127,7 @@ class Repair:
                 if port in g.genome.closing:
                     g.send(now, BEAT, i, child, port, rid)
 
-    def on_message(self, g: Growth, i: int, kind: str, src: int, port: int, now: int) -> None:
+    def on_message(self, g: RepairHost, i: int, kind: str, src: int, port: int, now: int) -> None:
         """Agent ``i`` received a BEAT or RELEASE (GRAD goes through :meth:`heard`)."""
         me = g.agent(i)
         closing = port in g.genome.closing
@@ -108,7 +145,7 @@ class Repair:
                         self.dissolve(g, i, now, f"released by {src}")
                     break
 
-    def check(self, g: Growth, now: int) -> None:
+    def check(self, g: RepairHost, now: int) -> None:
         """Every live agent gives up the links whose partner has been silent too long."""
         for i, pend in sorted(g.pending().items()):
             if (not g.silent[i] and pend.role == "acceptor"
@@ -140,7 +177,7 @@ class Repair:
         return now - last
 
     # ------------------------------------------------------------------ the two rules
-    def _drop_child(self, g: Growth, i: int, child: int, port: int, rid: int, now: int) -> None:
+    def _drop_child(self, g: RepairHost, i: int, child: int, port: int, rid: int, now: int) -> None:
         """Agent ``i`` gives up its out-link to ``child`` on ``port``."""
         me = g.agent(i)
         me.out_links.remove((child, port, rid))
@@ -152,7 +189,7 @@ class Repair:
         g.links_changed(i)
         g.events.append(f"repair: {i} gives up link {g.genome.port_names[port]} {child}<-{i}")
 
-    def _drop_parent(self, g: Growth, i: int, par: int, port: int, rid: int) -> None:
+    def _drop_parent(self, g: RepairHost, i: int, par: int, port: int, rid: int) -> None:
         """Agent ``i`` gives up its closing in-link from ``par`` on ``port``."""
         me = g.agent(i)
         me.in_links.remove((par, port, rid))
@@ -164,7 +201,7 @@ class Repair:
         g.links_changed(i)
         g.events.append(f"repair: {i} gives up link {g.genome.port_names[port]} {i}<-{par}")
 
-    def dissolve(self, g: Growth, i: int, now: int, why: str) -> None:
+    def dissolve(self, g: RepairHost, i: int, now: int, why: str) -> None:
         """Agent ``i`` leaves the structure: releases its children, drops every link and
         handshake, and takes the initial state of a non-seed agent."""
         me = g.agent(i)

@@ -44,8 +44,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import swarm_mj.growth.delaunay_kernels as delaunay_kernels
 from swarm_mj import fpmath
-from swarm_mj.growth import delaunay_kernels
 
 #: Relative safety margin of every geometric test (Qhull's rounding is ~1e-15 S).
 _TOL = 1e-11
