@@ -5,12 +5,12 @@ simulator (:mod:`swarm_mj.simulation`) runs both each tick.
 """
 
 from swarm_mj.controller.drive import DriveParams
-from swarm_mj.controller.flock import (
+from swarm_mj.controller.flock import FlockController
+from swarm_mj.controller.motion_records import (
     FOLLOW,
     HOME,
     LEAVE,
     WAIT,
-    FlockController,
     MotionParams,
     Sensing,
 )

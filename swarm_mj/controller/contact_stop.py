@@ -16,7 +16,7 @@ import numpy as np
 from swarm_mj import fpmath
 
 if TYPE_CHECKING:
-    from swarm_mj.controller.flock import MotionParams
+    from swarm_mj.controller.motion_records import MotionParams
 
 
 def without_contacts(vel: np.ndarray, ir: np.ndarray, p: MotionParams) -> np.ndarray:

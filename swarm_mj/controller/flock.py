@@ -45,113 +45,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+import swarm_mj.controller.motion_kernels as mk
 from swarm_mj import fpmath
-from swarm_mj.controller import motion_kernels as mk
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.contact_stop import without_contacts
-from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels, velocity_to_unicycle
+from swarm_mj.controller.drive import unicycle_to_wheels, velocity_to_unicycle
+from swarm_mj.controller.motion_records import (
+    FOLLOW,
+    HOME,
+    LEAVE,
+    MODE_NAMES,
+    WAIT,
+    MotionParams,
+    Sensing,
+)
 from swarm_mj.growth.neighbourhood import directed_order
-
-HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
-MODE_NAMES = ("home", "follow", "wait", "leave")
-
-
-@dataclass(frozen=True)
-class MotionParams:
-    """Everything the motion controller needs; lengths m, times s, speeds m/s.
-
-    ``ir_angles`` (8,) are the sensor directions in the robot frame (rad, 0 = forward,
-    positive = left).
-    """
-
-    springs: str
-    search: str
-    k_att: float
-    L_att: float
-    k_rep: float
-    L_rep: float
-    gain: float
-    speed_max: float
-    search_speed: float
-    follow_distance: float
-    wait_time: float
-    control_period: float
-    ir_range: float
-    ir_angles: np.ndarray
-    robot_radius: float
-    drive: DriveParams
-    call_drift: float = 0.0
-    call_guidance: bool = False
-    follow_timeout: float = 20.0  # s; 0 = never (the paper's search)
-    cutoff: float = np.inf  # D, m: connections are no longer than this
-    cutoff_band: float = 0.0  # non-link springs fade to 0 over this much below D, m (0 = off)
-    structure_ignores_free: bool = False  # robots in the structure feel no free robot's spring
-    structure_repulsion_only: bool = False  # unlinked structure pairs: no pull beyond L_rep
-    k_bend: float = 0.0  # bending stiffness of chains (controller/bending.py), 0 = off
-    contact_stop: float = 0.0  # springs do not push towards an IR reading below this, m
-    contact_stop_drift: bool = True  # ... nor the drifts (call drift, make way, travel)
-    structure_L_rep: float = 0.0  # free length of unlinked structure pairs, m (0 = L_rep)
-    leave_time: float = 3.0
-    lost_time: float = 4.0
-    follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW
-
-    @property
-    def front(self) -> np.ndarray:
-        """(8,) bool: sensors within 30 degrees of straight ahead."""
-        return np.abs(self.ir_angles) <= np.radians(30.0)
-
-    @property
-    def right(self) -> np.ndarray:
-        """(8,) bool: sensors on the right side, -135 to -30 degrees."""
-        a = self.ir_angles
-        return (a < -np.radians(30.0)) & (a >= -np.radians(135.0))
-
-    @property
-    def search_turn_rate(self) -> float:
-        """Yaw rate of a search turn, rad/s: the search speed on the robot's rim."""
-        return self.search_speed / self.robot_radius
-
-
-@dataclass
-class Sensing:
-    """The bulk inputs of one tick, from which every robot's view is a slice.
-
-    Attributes:
-        poses: (N, 3) x, y, yaw.
-        edges: (E, 2) int, connections i < j.
-        linked: (E,) bool, the two ends of the edge are linked.
-        in_structure: (N,) bool.
-        ir: (N, 8) m.
-        requests: (N,) bool.
-        flags: (N,) bool.
-        centre: (2,) the flock's centre of mass, world frame, m.
-        calls: (N,) int, call hop counts (module docs); None = no call drift.
-        bend: (B, 3) int rows (robot, parent, child) of chain triples
-            (:func:`swarm_mj.controller.bending.chain_triples`); None = no bending.
-        drift: (N, 2) extra drift velocities, world frame, m/s, added to the call drift
-            (:mod:`swarm_mj.controller.closing_motion`); None = none.
-        travel: (N, 2) travel velocities, arena frame, m/s, added to the spring velocity
-            of spring-driven robots (:mod:`swarm_mj.controller.locomotion`); None = none.
-        undamped: (N,) bool, robots whose spring commands ignore the drive's deadband
-            (``motion.unfold``); None = none.
-        bend_reaction: the ends of each chain triple take the reaction of its bend term
-            (False: ``motion.unfold_straighten``, :mod:`swarm_mj.controller.bending`).
-    """
-
-    poses: np.ndarray
-    edges: np.ndarray
-    linked: np.ndarray
-    in_structure: np.ndarray
-    ir: np.ndarray
-    requests: np.ndarray
-    flags: np.ndarray
-    centre: np.ndarray
-    calls: np.ndarray | None = None
-    bend: np.ndarray | None = None
-    drift: np.ndarray | None = None
-    travel: np.ndarray | None = None
-    undamped: np.ndarray | None = None
-    bend_reaction: bool = True
 
 
 def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -516,3 +424,11 @@ def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndar
     bt = bend_terms(*rel_of, weight, p.k_bend)
     return np.stack([np.bincount(who, bt[:, 0], minlength=n),
                      np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
+
+
+# the records live in motion_records.py; importable from here as before
+__all__ = [
+    "FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
+    "MODE_NAMES", "behaviour", "directed_edges", "drift_towards", "spring_driven",
+    "spring_terms", "to_robot_frame",
+]

@@ -16,14 +16,13 @@ import numpy as np
 
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.flock import (
-    MotionParams,
-    Sensing,
     behaviour,
     drift_towards,
     spring_driven,
     spring_terms,
     to_robot_frame,
 )
+from swarm_mj.controller.motion_records import MotionParams, Sensing
 
 
 @dataclass
