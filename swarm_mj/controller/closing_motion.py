@@ -44,7 +44,7 @@ def closing_partners(genome, inside: np.ndarray, grad: np.ndarray, in_state: np.
     This is what each robot learns from its connections' announcements; the simulator
     lists the pairs once, and each robot uses only those among its own connections. Each
     acceptor's condition is evaluated once, over all askers' gradients at a time
-    (:meth:`~swarm_mj.growth.expr.Node.vector`), so the Python work is per acceptor, not
+    (:meth:`~swarm_mj.growth.expr_nodes.Node.vector`), so the Python work is per acceptor, not
     per pair; :func:`closing_partners_reference` is the pair-by-pair definition.
     """
     rows = []

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarm_mj.errors import UserError
-from swarm_mj.growth.expr import INT, Node, parse_condition
+from swarm_mj.growth.expr import parse_condition
+from swarm_mj.growth.expr_nodes import INT, Node
 from swarm_mj.growth.ports import BUSY, OPEN, agent_names
 
 #: The name of the recruiter's gradient in an acceptance condition.

@@ -1,4 +1,4 @@
-"""Genome expressions: a hand-written tokenizer, a recursive-descent parser, two evaluators.
+"""Genome expressions: a hand-written tokenizer and a recursive-descent parser.
 
 Grammar (lowest precedence first; ``docs/genome.md`` has the user-facing version)::
 
@@ -18,9 +18,11 @@ Every expression is statically typed: ``int`` (integers, parameters, gradients),
 ``open``, ``busy``, ``closed``). States are compared with ``==``/``!=``/``in`` only.
 Integer division and modulo are floor operations as in Python; ``a // 0`` and ``a % 0`` are 0.
 
-Each node evaluates either on one agent (:meth:`Node.scalar`, env values are Python ints)
-or on all agents at once (:meth:`Node.vector`, env values are ``(N,)`` int64 arrays or
-ints); both give the same values. No ``eval``/``exec`` is used anywhere.
+The parser builds the nodes of :mod:`.expr_nodes`, each of which evaluates either on one
+agent (:meth:`~swarm_mj.growth.expr_nodes.Node.scalar`, env values are Python ints) or on
+all agents at once (:meth:`~swarm_mj.growth.expr_nodes.Node.vector`, env values are
+``(N,)`` int64 arrays or ints); both give the same values. No ``eval``/``exec`` is used
+anywhere.
 """
 
 from __future__ import annotations
@@ -28,12 +30,23 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import numpy as np
-
 from swarm_mj.errors import UserError
+from swarm_mj.growth.expr_nodes import (
+    BOOL,
+    INT,
+    STATE,
+    BinOp,
+    BoolOp,
+    Const,
+    Member,
+    Neg,
+    Node,
+    Not,
+    Ternary,
+    Var,
+)
 from swarm_mj.growth.ports import STATE_CODES
 
-INT, BOOL, STATE = "int", "bool", "state"
 KEYWORDS = frozenset({"if", "else", "and", "or", "not", "in", "true", "false"})
 _CMP = ("==", "!=", "<=", ">=", "<", ">")
 _SYMBOLS = (":=", "==", "!=", "<=", ">=", "//", "<", ">", "+", "-", "*", "%", "(", ")",
@@ -92,192 +105,6 @@ def tokenize(text: str) -> list[Token]:
             raise ExprError(f"character {c!r} at column {i + 1}", hint, i + 1)
     out.append(Token("end", "", n + 1))
     return out
-
-
-# ---------------------------------------------------------------------------------- nodes
-
-def _floordiv(a, b):
-    return 0 if b == 0 else a // b
-
-
-def _mod(a, b):
-    return 0 if b == 0 else a % b
-
-
-def _vfloordiv(a, b):
-    a, b = np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64)
-    safe = np.where(b == 0, 1, b)
-    return np.where(b == 0, 0, np.floor_divide(a, safe))
-
-
-def _vmod(a, b):
-    a, b = np.asarray(a, dtype=np.int64), np.asarray(b, dtype=np.int64)
-    safe = np.where(b == 0, 1, b)
-    return np.where(b == 0, 0, np.mod(a, safe))
-
-
-_SCALAR_OPS = {
-    "+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b,
-    "//": _floordiv, "%": _mod,
-    "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
-}
-_VECTOR_OPS = {
-    "+": np.add, "-": np.subtract, "*": np.multiply, "//": _vfloordiv, "%": _vmod,
-    "==": np.equal, "!=": np.not_equal, "<": np.less, "<=": np.less_equal,
-    ">": np.greater, ">=": np.greater_equal,
-}
-
-
-class Node:
-    """An expression node; ``type`` is ``int``, ``bool`` or ``state``."""
-
-    type: str
-
-    def scalar(self, env: Mapping[str, int]):
-        raise NotImplementedError
-
-    def vector(self, env: Mapping[str, object]):
-        raise NotImplementedError
-
-    def names(self) -> set[str]:
-        return set()
-
-
-@dataclass
-class Const(Node):
-    value: int
-    type: str
-
-    def scalar(self, env):
-        return bool(self.value) if self.type == BOOL else self.value
-
-    def vector(self, env):
-        return bool(self.value) if self.type == BOOL else self.value
-
-
-@dataclass
-class Var(Node):
-    name: str
-    type: str
-
-    def scalar(self, env):
-        return env[self.name]
-
-    def vector(self, env):
-        return env[self.name]
-
-    def names(self):
-        return {self.name}
-
-
-@dataclass
-class Neg(Node):
-    arg: Node
-    type: str = INT
-
-    def scalar(self, env):
-        return -self.arg.scalar(env)
-
-    def vector(self, env):
-        return np.negative(self.arg.vector(env))
-
-    def names(self):
-        return self.arg.names()
-
-
-@dataclass
-class Not(Node):
-    arg: Node
-    type: str = BOOL
-
-    def scalar(self, env):
-        return not self.arg.scalar(env)
-
-    def vector(self, env):
-        return np.logical_not(self.arg.vector(env))
-
-    def names(self):
-        return self.arg.names()
-
-
-@dataclass
-class BinOp(Node):
-    op: str
-    left: Node
-    right: Node
-    type: str
-
-    def scalar(self, env):
-        return _SCALAR_OPS[self.op](self.left.scalar(env), self.right.scalar(env))
-
-    def vector(self, env):
-        return _VECTOR_OPS[self.op](self.left.vector(env), self.right.vector(env))
-
-    def names(self):
-        return self.left.names() | self.right.names()
-
-
-@dataclass
-class BoolOp(Node):
-    op: str  # "and" | "or"
-    args: list[Node]
-    type: str = BOOL
-
-    def scalar(self, env):
-        if self.op == "and":
-            return all(a.scalar(env) for a in self.args)
-        return any(a.scalar(env) for a in self.args)
-
-    def vector(self, env):
-        fn = np.logical_and if self.op == "and" else np.logical_or
-        out = self.args[0].vector(env)
-        for a in self.args[1:]:
-            out = fn(out, a.vector(env))
-        return out
-
-    def names(self):
-        return set().union(*(a.names() for a in self.args))
-
-
-@dataclass
-class Member(Node):
-    arg: Node
-    items: list[Node]
-    negate: bool
-    type: str = BOOL
-
-    def scalar(self, env):
-        v = self.arg.scalar(env)
-        hit = any(v == it.scalar(env) for it in self.items)
-        return not hit if self.negate else hit
-
-    def vector(self, env):
-        v = self.arg.vector(env)
-        hit = np.zeros(np.shape(v), dtype=bool)
-        for it in self.items:
-            hit = np.logical_or(hit, np.equal(v, it.vector(env)))
-        return np.logical_not(hit) if self.negate else hit
-
-    def names(self):
-        return self.arg.names().union(*(it.names() for it in self.items))
-
-
-@dataclass
-class Ternary(Node):
-    cond: Node
-    then: Node
-    other: Node
-    type: str
-
-    def scalar(self, env):
-        return self.then.scalar(env) if self.cond.scalar(env) else self.other.scalar(env)
-
-    def vector(self, env):
-        return np.where(self.cond.vector(env), self.then.vector(env), self.other.vector(env))
-
-    def names(self):
-        return self.cond.names() | self.then.names() | self.other.names()
 
 
 # ---------------------------------------------------------------------------------- parser

@@ -22,16 +22,8 @@ import numpy as np
 
 from swarm_mj.errors import UserError, did_you_mean
 from swarm_mj.growth.closing import parse_closing
-from swarm_mj.growth.expr import (
-    INT,
-    KEYWORDS,
-    STATE,
-    Action,
-    ExprError,
-    Node,
-    parse_action,
-    parse_condition,
-)
+from swarm_mj.growth.expr import KEYWORDS, Action, ExprError, parse_action, parse_condition
+from swarm_mj.growth.expr_nodes import INT, STATE, Node
 from swarm_mj.growth.ports import (
     BUSY,
     CLOSED,

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarm_mj.errors import UserError
-from swarm_mj.growth.expr import Node, parse_condition
+from swarm_mj.growth.expr import parse_condition
+from swarm_mj.growth.expr_nodes import Node
 from swarm_mj.growth.ports import agent_names, gradient_name, port_names
 
 #: Role code of an agent that meets no role's condition.
