@@ -13,8 +13,9 @@ agents of the structure: loops), :mod:`.phenotype` (target trees and classificat
 format and the link protocol are in ``docs/genome.md``.
 """
 
+from swarm_mj.growth.compiled_genome import Genome
 from swarm_mj.growth.engine import Growth, StepReport
-from swarm_mj.growth.genome import Genome, load_genome
+from swarm_mj.growth.genome import load_genome
 from swarm_mj.growth.medium import Medium, Message
 from swarm_mj.growth.neighbourhood import CompleteGraph, Graph, complete_graph, pruned_delaunay
 from swarm_mj.growth.phenotype import TargetTree, classify, target_structure

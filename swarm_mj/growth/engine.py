@@ -44,7 +44,7 @@ from swarm_mj.growth.agents import (
 )
 from swarm_mj.growth.checks import GrowthChecks
 from swarm_mj.growth.closing import ClosingPorts
-from swarm_mj.growth.genome import Genome
+from swarm_mj.growth.compiled_genome import Genome
 from swarm_mj.growth.handlers import AgentHandlers
 from swarm_mj.growth.medium import Medium, Message
 from swarm_mj.growth.neighbourhood import Graph

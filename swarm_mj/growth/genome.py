@@ -1,13 +1,10 @@
-"""Genomes: loading and validating genome TOML files, and applying the rules to agents.
+"""Genomes: loading and validating genome TOML files.
 
 A genome (format in ``docs/genome.md``) names P port types, integer parameters, the initial
 state of the seed and of every other agent, and an ordered list of ``when -> do`` rules.
-Applying the genome to an agent runs every rule in file order; a rule whose condition holds
-(on the state left by the rules before it) runs its actions in order. An action never
-changes a busy port, and never makes a port busy (only links do).
-
-Two equivalent evaluators are provided: :meth:`Genome.apply_agent` (the per-agent reference:
-one agent, its own state only) and :meth:`Genome.apply_all` (numpy, all agents at once).
+:func:`load_genome` reads a preset or a file and :func:`compile_genome` validates it into a
+:class:`~swarm_mj.growth.compiled_genome.Genome`; applying the rules to agents (its two
+evaluators) is in :mod:`.compiled_genome`.
 """
 
 from __future__ import annotations
@@ -15,17 +12,14 @@ from __future__ import annotations
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
-
-import numpy as np
 
 from swarm_mj.errors import UserError, did_you_mean
 from swarm_mj.growth.closing import parse_closing
-from swarm_mj.growth.expr import KEYWORDS, Action, ExprError, parse_action, parse_condition
-from swarm_mj.growth.expr_nodes import INT, STATE, Node
+from swarm_mj.growth.compiled_genome import AgentInit, Genome, Rule
+from swarm_mj.growth.expr import KEYWORDS, ExprError, parse_action, parse_condition
+from swarm_mj.growth.expr_nodes import INT, STATE
 from swarm_mj.growth.ports import (
-    BUSY,
     CLOSED,
     OPEN,
     STATE_CODES,
@@ -34,7 +28,7 @@ from swarm_mj.growth.ports import (
     gradient_name,
     port_names,
 )
-from swarm_mj.growth.roles import RoleRule, parse_roles
+from swarm_mj.growth.roles import parse_roles
 
 #: Where the preset genomes live (``experiments/genomes/NAME.toml``).
 PRESET_DIR = Path(__file__).resolve().parents[2] / "experiments" / "genomes"
@@ -43,132 +37,6 @@ _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 _TOP_KEYS = {"genome", "parameters", "initial", "rule", "role"}
 _GENOME_KEYS = {"name", "ports", "capacity", "description", "closing"}
 _RULE_KEYS = {"when", "do", "note"}
-
-
-@dataclass(frozen=True)
-class AgentInit:
-    """Initial state of an agent: gradients and port states, each shape ``(P,)``."""
-
-    grad: tuple[int, ...]
-    in_state: tuple[int, ...]
-    out_state: tuple[int, ...]
-
-
-@dataclass(frozen=True)
-class Rule:
-    """One clause: ``when`` (a bool expression) -> ``do`` (actions, applied in order)."""
-
-    when: Node
-    do: tuple[Action, ...]
-    when_text: str
-    where: str  # e.g. "rule[2]"
-
-
-@dataclass
-class Genome:
-    """A validated genome.
-
-    Attributes:
-        name: the genome's name (``[genome] name``).
-        source: the file it was read from.
-        port_names: the port types, e.g. ``("X", "Y")``; index k is column k of the
-            ``(N, P)`` arrays of the engine.
-        params: parameter values after overrides, e.g. ``{"xN": 5, "yN": 3}``.
-        capacity_in, capacity_out: ``(P,)`` maximum links per input / output port.
-        seed_init, other_init: initial states of the seed and of every other agent.
-        rules: the clauses, in file order.
-        closing: port index -> acceptance condition, for the closing port types
-            (``swarm_mj.growth.closing``); empty for a genome that grows trees.
-        roles, role_names: the ``[[role]]`` rules and their distinct names
-            (``swarm_mj.growth.roles``); empty for a genome without roles.
-    """
-
-    name: str
-    source: str
-    port_names: tuple[str, ...]
-    params: dict[str, int]
-    capacity_in: tuple[int, ...]
-    capacity_out: tuple[int, ...]
-    seed_init: AgentInit
-    other_init: AgentInit
-    rules: tuple[Rule, ...] = field(default_factory=tuple)
-    closing: dict[int, Node] = field(default_factory=dict)
-    roles: tuple[RoleRule, ...] = field(default_factory=tuple)  # growth/roles.py
-    role_names: tuple[str, ...] = field(default_factory=tuple)
-
-    @property
-    def n_ports(self) -> int:
-        return len(self.port_names)
-
-    @property
-    def gradient_names(self) -> tuple[str, ...]:
-        return tuple(gradient_name(p) for p in self.port_names)
-
-    # ------------------------------------------------------------------ evaluation
-    def apply_agent(self, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray) -> None:
-        """Apply the genome to ONE agent, in place. Arrays are the agent's rows, shape ``(P,)``.
-
-        This is the reference evaluator: it reads nothing but the agent's own state and the
-        genome's parameters.
-        """
-        env: dict[str, int] = dict(self.params)
-        for k, t in enumerate(self.port_names):
-            env[gradient_name(t)] = int(grad[k])
-            pin, pout = port_names(t)
-            env[pin] = int(in_state[k])
-            env[pout] = int(out_state[k])
-        for rule in self.rules:
-            if not rule.when.scalar(env):
-                continue
-            for act in rule.do:
-                val = act.value.scalar(env)
-                if act.kind == "gradient":
-                    env[act.target] = _wrap32(int(val))
-                elif env[act.target] != BUSY and val != BUSY:
-                    env[act.target] = int(val)
-        for k, t in enumerate(self.port_names):
-            grad[k] = env[gradient_name(t)]
-            pin, pout = port_names(t)
-            in_state[k] = env[pin]
-            out_state[k] = env[pout]
-
-    def apply_all(self, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray) -> None:
-        """Apply the genome to every agent at once, in place; arrays of shape ``(N, P)``.
-
-        Equivalent, agent by agent, to :meth:`apply_agent` (tested).
-        """
-        n = grad.shape[0]
-        env: dict[str, object] = dict(self.params)
-        for k, t in enumerate(self.port_names):
-            env[gradient_name(t)] = grad[:, k].astype(np.int64)
-            pin, pout = port_names(t)
-            env[pin] = in_state[:, k].astype(np.int64)
-            env[pout] = out_state[:, k].astype(np.int64)
-        for rule in self.rules:
-            mask = np.broadcast_to(np.asarray(rule.when.vector(env), dtype=bool), (n,))
-            if not mask.any():
-                continue
-            for act in rule.do:
-                val = np.broadcast_to(np.asarray(act.value.vector(env), dtype=np.int64), (n,))
-                cur = env[act.target]
-                if act.kind == "gradient":
-                    env[act.target] = np.where(mask, _wrap32_array(val), cur)
-                else:
-                    ok = mask & (cur != BUSY) & (val != BUSY)
-                    env[act.target] = np.where(ok, val, cur)
-        for k, t in enumerate(self.port_names):
-            grad[:, k] = env[gradient_name(t)]
-            pin, pout = port_names(t)
-            in_state[:, k] = env[pin]
-            out_state[:, k] = env[pout]
-
-
-def _wrap32(v: int) -> int:
-    return ((v + 2**31) % 2**32) - 2**31
-
-
-def _wrap32_array(v: np.ndarray) -> np.ndarray:
-    return v.astype(np.int32).astype(np.int64)
 
 
 # ---------------------------------------------------------------------- loading

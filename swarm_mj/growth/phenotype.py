@@ -28,7 +28,7 @@ import numpy as np
 
 from swarm_mj.errors import UserError
 from swarm_mj.growth.closing import derive_closing_links
-from swarm_mj.growth.genome import Genome
+from swarm_mj.growth.compiled_genome import Genome
 from swarm_mj.growth.ports import BUSY, OPEN, UNDEFINED
 
 MAX_TARGET_NODES = 100_000

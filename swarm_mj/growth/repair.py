@@ -46,7 +46,7 @@ from swarm_mj.growth.ports import BUSY, OPEN
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
-    from swarm_mj.growth.genome import Genome
+    from swarm_mj.growth.compiled_genome import Genome
 
 IN, OUT = "in", "out"  # which side of the link the agent is on: child (in) or parent (out)
 

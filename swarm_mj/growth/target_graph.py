@@ -21,7 +21,7 @@ import networkx as nx
 import numpy as np
 from networkx.algorithms.isomorphism import DiGraphMatcher
 
-from swarm_mj.growth.genome import Genome
+from swarm_mj.growth.compiled_genome import Genome
 
 
 def target_graph(tree) -> nx.DiGraph:
