@@ -3,7 +3,7 @@
 A robot squeezed against a wall or another robot keeps commanding a push into the contact
 and rocks in place, so large flocks never come to rest (docs/settling.md). With
 ``contact_stop`` > 0 the readings below it are contacts, and the command loses what pushes
-into them, as a bumper would make it. :func:`~swarm_mj.controller.flock.behaviour` calls
+into them, as a bumper would make it. :func:`~swarm_mj.controller.behaviour.behaviour` calls
 this on both motion paths.
 """
 

@@ -12,6 +12,11 @@ the direction of the flock's centre. Two paths compute the same thing:
   arrays the simulator already has (one Delaunay graph, one ray cast), handing each
   robot exactly its slice. ``tests/controller`` checks both agree.
 
+This module holds the fast path; both paths share the records
+(:mod:`swarm_mj.controller.motion_records`), the per-connection spring terms
+(:mod:`swarm_mj.controller.springs`) and the search and wheel commands
+(:mod:`swarm_mj.controller.behaviour`).
+
 Springs (MODEL.md section 5), between robot i and a connection j at distance d, with
 unit vector u from i to j: force ``k (d - L) u``. Linked and both in the structure:
 ``k_att, L_att``; both in the structure, not linked: ``k_rep, L_rep``; otherwise
@@ -47,9 +52,8 @@ import numpy as np
 
 import swarm_mj.controller.motion_kernels as mk
 from swarm_mj import fpmath
+from swarm_mj.controller.behaviour import behaviour
 from swarm_mj.controller.bending import bend_rows, bend_terms
-from swarm_mj.controller.contact_stop import without_contacts
-from swarm_mj.controller.drive import unicycle_to_wheels, velocity_to_unicycle
 from swarm_mj.controller.motion_records import (
     FOLLOW,
     HOME,
@@ -59,203 +63,19 @@ from swarm_mj.controller.motion_records import (
     MotionParams,
     Sensing,
 )
-from swarm_mj.growth.neighbourhood import directed_order
-
-
-def directed_edges(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Both directions of every edge, sorted by (owner, neighbour).
-
-    Returns ``(owner, other, edge_index)``, each (2E,): row r says robot ``owner[r]``
-    sees connection ``other[r]`` through undirected edge ``edge_index[r]``.
-    """
-    e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
-    owner = np.concatenate([e[:, 0], e[:, 1]])
-    other = np.concatenate([e[:, 1], e[:, 0]])
-    index = np.concatenate([np.arange(len(e)), np.arange(len(e))])
-    # = np.lexsort((other, owner)): a stable sort of one int64 key per row (in O(E) for
-    # sorted distinct rows i < j, the usual case)
-    order = directed_order(e, max(int(n), int(other.max()) + 1 if len(other) else 1))
-    return owner[order], other[order], index[order]
-
-
-def to_robot_frame(vec: np.ndarray, yaw: np.ndarray) -> np.ndarray:
-    """World-frame vectors (M, 2) into the frames of robots with headings ``yaw`` (M,)."""
-    c, s = fpmath.cos(yaw), fpmath.sin(yaw)
-    return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
+from swarm_mj.controller.springs import (
+    directed_edges,
+    drift_towards,
+    spring_driven,
+    spring_terms,
+    to_robot_frame,
+)
 
 
 def _rotate_into(vec: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
     """:func:`to_robot_frame` with the headings' cosines and sines (M,) given."""
     return np.stack([cos * vec[:, 0] + sin * vec[:, 1], -sin * vec[:, 0] + cos * vec[:, 1]],
                     axis=-1)
-
-
-def spring_terms(
-    rel: np.ndarray,
-    self_in: np.ndarray,
-    nbr_in: np.ndarray,
-    linked: np.ndarray,
-    p: MotionParams,
-) -> np.ndarray:
-    """Spring force terms (M, 2) on robots from connections at ``rel`` (M, 2).
-
-    ``self_in``, ``nbr_in``, ``linked``: (M,) bool for each (robot, connection) pair.
-    With ``p.structure_ignores_free``, a robot in the structure feels no spring from a
-    free robot (the free robot still feels its delta spring). With ``p.cutoff_band > 0``,
-    a spring that is not a link is scaled by ``clip((D - d) / cutoff_band, 0, 1)``, so that
-    its force goes to zero continuously at D instead of dropping when the connection is cut.
-    With ``p.structure_repulsion_only``, two unlinked robots of the structure only push each
-    other apart (no force beyond ``L_rep``, where the paper's spring would pull them together).
-    With ``p.structure_L_rep > 0``, that free length (not ``L_rep``) holds for two unlinked
-    robots of the structure.
-    """
-    d = np.hypot(rel[:, 0], rel[:, 1])
-    both = self_in & nbr_in
-    att = both & linked
-    free_spring = ~both & (p.springs == "delta")
-    if p.structure_ignores_free:
-        free_spring &= ~self_in
-    rep = (both & ~linked) | free_spring
-    L_struct = p.structure_L_rep if p.structure_L_rep > 0.0 else p.L_rep
-    if p.structure_repulsion_only:
-        rep &= ~(both & ~linked & (d > L_struct))
-    k = np.where(att, p.k_att, np.where(rep, p.k_rep, 0.0))
-    length = np.where(att, p.L_att, p.L_rep)
-    if p.structure_L_rep > 0.0:
-        length = np.where(both & ~linked, p.structure_L_rep, length)
-    if p.cutoff_band > 0.0:
-        k = np.where(att, k, k * np.clip((p.cutoff - d) / p.cutoff_band, 0.0, 1.0))
-    safe = np.where(d > 0.0, d, 1.0)
-    mag = np.where(d > 0.0, k * (d - length) / safe, 0.0)
-    return rel * mag[:, None]
-
-
-def spring_driven(in_structure: np.ndarray, flags: np.ndarray, p: MotionParams) -> np.ndarray:
-    """(N,) bool: robots that move under their springs rather than search."""
-    if p.search == "beta":
-        return in_structure | flags
-    return np.asarray(in_structure, dtype=bool)
-
-
-def drift_towards(rel: np.ndarray, dist: np.ndarray, p: MotionParams) -> np.ndarray:
-    """Call drift velocities (M, 2), ``p.call_drift`` m/s towards the chosen connections at
-    ``rel`` (M, 2), robot frame, whose distances are ``dist`` (M,)."""
-    safe = np.where(dist > 0.0, dist, 1.0)
-    return np.where((dist > 0.0)[:, None], rel * (p.call_drift / safe)[:, None], 0.0)
-
-
-def behaviour(
-    force: np.ndarray,
-    driven: np.ndarray,
-    ir: np.ndarray,
-    requests: np.ndarray,
-    centre_dir: np.ndarray,
-    mode: np.ndarray,
-    timer: np.ndarray,
-    p: MotionParams,
-    drift: np.ndarray | None = None,
-    patience: np.ndarray | None = None,
-    guide_dir: np.ndarray | None = None,
-    undamped: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Turn springs and search into wheel speeds, for M robots at once.
-
-    Args:
-        force: (M, 2) summed spring force, robot frame.
-        driven: (M,) bool, moves under springs (see :func:`spring_driven`).
-        ir: (M, 8) IR ranges, m.
-        requests: (M,) bool, a link request arrived this tick.
-        centre_dir: (M, 2) direction to the flock centre, robot frame.
-        mode, timer: (M,) the search state and its timer (s), from the last tick.
-        drift: (M, 2) call drift velocity, robot frame, m/s, or None.
-        patience: (M,) s spent following since the last request (None = zeros).
-        guide_dir: (M, 2) where HOME and LEAVE head, robot frame (None = ``centre_dir``).
-        undamped: (M,) bool, robots whose spring commands ignore the drive's deadband
-            (``motion.unfold``; None = none).
-
-    Returns:
-        ``(wheels (M, 2) rad/s, mode (M,), timer (M,), patience (M,))`` for the next tick.
-    """
-    if patience is None:
-        patience = np.zeros(len(mode))
-    if guide_dir is None:
-        guide_dir = centre_dir
-    dt = p.control_period
-    # reductions over the few sensor columns, column by column (numpy's reductions along
-    # a short last axis are slow): the same booleans and minima
-    front_seen = np.zeros(len(ir), dtype=bool)
-    for col in np.flatnonzero(p.front):
-        front_seen |= ir[:, col] < p.ir_range
-    right_dist = np.full(len(ir), np.inf)
-    for col in np.flatnonzero(p.right):
-        right_dist = np.minimum(right_dist, ir[:, col])
-    right_seen = right_dist < p.ir_range
-
-    # search state machine, for robots that are not spring driven
-    new_mode = mode.copy()
-    new_timer = timer + dt
-    if p.search == "alpha":  # (else no robot starts to wait: the two passes change nothing)
-        to_wait = requests
-        new_mode = np.where(to_wait, WAIT, new_mode)
-        new_timer = np.where(to_wait, 0.0, new_timer)
-    wait_over = (new_mode == WAIT) & (new_timer >= p.wait_time)
-    new_mode = np.where(wait_over, FOLLOW, new_mode)
-    start_follow = (new_mode == HOME) & front_seen
-    new_mode = np.where(start_follow, FOLLOW, new_mode)
-    # timer in FOLLOW counts the time the obstacle has been out of sight
-    in_contact = front_seen | right_seen
-    new_timer = np.where((new_mode == FOLLOW) & (in_contact | start_follow | wait_over), 0.0,
-                         new_timer)
-    lost = (new_mode == FOLLOW) & (new_timer >= p.lost_time)
-    new_mode = np.where(lost, HOME, new_mode)
-    # patience: time spent following since the last request; out of it -> LEAVE
-    new_patience = np.where((new_mode == FOLLOW) & ~requests, patience + dt, 0.0)
-    if p.follow_timeout > 0.0:  # (else nobody is impatient: the passes change nothing)
-        impatient = (new_mode == FOLLOW) & (new_patience >= p.follow_timeout)
-        new_mode = np.where(impatient, LEAVE, new_mode)
-        new_timer = np.where(impatient, 0.0, new_timer)
-        new_patience = np.where(impatient, 0.0, new_patience)
-    left = (new_mode == LEAVE) & (new_timer >= p.leave_time)
-    new_mode = np.where(left, HOME, new_mode)
-    new_mode = np.where(driven, HOME, new_mode)
-    new_timer = np.where(driven, 0.0, new_timer)
-    new_patience = np.where(driven, 0.0, new_patience)
-
-    # springs (+ drift) -> velocity command, capped
-    vel = p.gain * force if drift is None else p.gain * force + drift
-    if p.contact_stop > 0.0:
-        if p.contact_stop_drift or drift is None:
-            vel = without_contacts(vel, ir, p)
-        else:  # the springs only: a drift may still push through a contact
-            vel = without_contacts(p.gain * force, ir, p) + drift
-    speed = np.hypot(vel[:, 0], vel[:, 1])
-    cap = np.where(speed > p.speed_max, p.speed_max / np.maximum(speed, 1e-300), 1.0)
-    # motion.unfold: no deadband for the ``undamped`` robots
-    deadband = None if undamped is None else np.where(undamped, 0.0, p.drive.deadband)
-    v_spring, w_spring = velocity_to_unicycle(vel * cap[:, None], p.drive, reverse=True,
-                                              deadband=deadband)
-
-    # HOME and LEAVE: forward towards the guide (the centre, or the lowest call)
-    norm = np.hypot(guide_dir[:, 0], guide_dir[:, 1])
-    home_vel = guide_dir * (p.search_speed / np.maximum(norm, 1e-12))[:, None]
-    home_vel = np.where((norm > 1e-9)[:, None], home_vel, 0.0)
-    v_home, w_home = velocity_to_unicycle(home_vel, p.drive, reverse=False)
-    w_home = np.clip(w_home, -p.search_turn_rate, p.search_turn_rate)
-
-    # FOLLOW: obstacle ahead -> turn left; on the right -> keep the distance; lost -> arc right
-    turn = p.search_turn_rate
-    w_track = np.clip(p.follow_gain * (p.follow_distance - right_dist), -turn, turn)
-    v_follow = np.where(front_seen, 0.0, np.where(right_seen, p.search_speed,
-                                                   0.5 * p.search_speed))
-    w_follow = np.where(front_seen, turn, np.where(right_seen, w_track, -0.5 * turn))
-
-    homing = (new_mode == HOME) | (new_mode == LEAVE)
-    following = new_mode == FOLLOW
-    # np.select([driven, homing, following], ..., 0.0): the first that holds
-    v = np.where(driven, v_spring, np.where(homing, v_home, np.where(following, v_follow, 0.0)))
-    w = np.where(driven, w_spring, np.where(homing, w_home, np.where(following, w_follow, 0.0)))
-    wheels = unicycle_to_wheels(v, w, p.drive)
-    return wheels, new_mode.astype(np.int8), new_timer, new_patience
 
 
 @dataclass
@@ -426,7 +246,8 @@ def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndar
                      np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
 
 
-# the records live in motion_records.py; importable from here as before
+# the records, spring terms and behaviour live in motion_records.py, springs.py and
+# behaviour.py; importable from here as before
 __all__ = [
     "FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
     "MODE_NAMES", "behaviour", "directed_edges", "drift_towards", "spring_driven",

@@ -15,7 +15,7 @@ Kernels (N robots, E connections, D = 2E directed rows):
 - :func:`sorted_distinct`: whether the connections are sorted distinct rows ``i < j``:
   then the rows ``(j, i)``, ``(i, j)`` of each connection in turn visit every robot's
   neighbours in increasing order, the order of
-  :func:`~swarm_mj.controller.flock.directed_edges`;
+  :func:`~swarm_mj.controller.springs.directed_edges`;
 - :func:`commands`: spring forces, call drift and guidance, and the velocity command of
   every robot: the capped spring velocity of a spring-driven robot, else its HOME
   velocity (the numpy path computes both for every robot and selects);
@@ -99,7 +99,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         pairs: (R, 2) int64: with ``both_ways``, the connections (sorted distinct rows
             i < j, :func:`sorted_distinct`), each giving the rows (j, i) then (i, j); else
             directed rows (owner, neighbour) sorted by owner
-            (:func:`~swarm_mj.controller.flock.directed_edges`), and ``eidx`` (R,) int64
+            (:func:`~swarm_mj.controller.springs.directed_edges`), and ``eidx`` (R,) int64
             their connections (unused with ``both_ways``).
         linked: (E,) bool; inside, flags: (N,) bool.
         calls: (N,) int64 call hop counts (used with ``has_calls``).
@@ -268,7 +268,7 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
                       lost_time, follow_timeout, leave_time, ir_range, deadband, turn_gain,
                       search_speed, turn, follow_gain, follow_distance, half_axle,
                       wheel_radius, max_wheel_speed):
-    """The rest of :func:`~swarm_mj.controller.flock.behaviour` for N robots.
+    """The rest of :func:`~swarm_mj.controller.behaviour.behaviour` for N robots.
 
     Args:
         driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:

@@ -14,15 +14,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj.controller.behaviour import behaviour
 from swarm_mj.controller.bending import bend_rows, bend_terms
-from swarm_mj.controller.flock import (
-    behaviour,
+from swarm_mj.controller.motion_records import MotionParams, Sensing
+from swarm_mj.controller.springs import (
     drift_towards,
     spring_driven,
     spring_terms,
     to_robot_frame,
 )
-from swarm_mj.controller.motion_records import MotionParams, Sensing
 
 
 @dataclass
