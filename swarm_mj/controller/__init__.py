@@ -2,6 +2,12 @@
 
 The growth part (genome, links, gradients) is :mod:`swarm_mj.growth`; the
 simulator (:mod:`swarm_mj.simulation`) runs both each tick.
+
+The motion controller's two paths, :mod:`.flock` (all robots at once, the fast path; its
+kernels in :mod:`.motion_kernels`) and :mod:`.one_robot` (one robot, the reference), share
+:mod:`.motion_records` (parameters, sensing, search modes), :mod:`.springs` (the
+per-connection terms) and :mod:`.behaviour` (search and wheel commands). Submodules import
+each other, never this package.
 """
 
 from swarm_mj.controller.drive import DriveParams

@@ -11,6 +11,14 @@ lossy radio), :mod:`.engine` (the per-agent growth loop), :mod:`.closing` (closi
 agents of the structure: loops), :mod:`.phenotype` (target trees and classification),
 :mod:`.target_graph` (targets with loops: graphs, judged by isomorphism). The genome
 format and the link protocol are in ``docs/genome.md``.
+
+Beside them: :mod:`.expr_nodes` (the expression nodes and their two evaluators, which
+:mod:`.expr` builds), :mod:`.compiled_genome` (the :class:`Genome` a file compiles to, and
+applying its rules), :mod:`.agents` (the protocol's message kinds and per-agent records),
+:mod:`.handlers` (what one agent does in a step), :mod:`.checks` (the engine's read-only
+queries), :mod:`.repair` (self-repair), :mod:`.retriangulate`, :mod:`.delaunay_kernels`
+and :mod:`.pairwise_sum` (the flip-repaired Delaunay graph, compiled). Submodules import
+each other, never this package.
 """
 
 from swarm_mj.growth.compiled_genome import Genome
