@@ -375,7 +375,7 @@ def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
             out[name] = v
         return out
     if kind in ("items", "goals"):
-        from swarm_mj.world.objects import check_goal, check_item  # no MuJoCo import
+        from swarm_mj.world.object_specs import check_goal, check_item  # no MuJoCo
 
         check = check_item if kind == "items" else check_goal
         if not isinstance(value, (list, tuple)):

@@ -19,8 +19,8 @@ from swarm_mj.errors import UserError
 
 
 def robot_diameter() -> float:
-    """The robot's diameter, m (the PsiSwarm-like robot of :mod:`swarm_mj.world.robot`)."""
-    from swarm_mj.world.robot import ROBOT_RADIUS  # imports MuJoCo
+    """The robot's diameter, m (the PsiSwarm-like robot of :mod:`swarm_mj.world.robot_specs`)."""
+    from swarm_mj.world.robot_specs import ROBOT_RADIUS  # no MuJoCo
 
     return 2.0 * ROBOT_RADIUS
 
@@ -62,7 +62,7 @@ def check_feasible(cfg) -> None:
                         f"structure of {size}", f"at least {size} robots")
     check_locomotion(cfg, genome)
     if cfg.objects.items:
-        from swarm_mj.world.objects import check_placement
+        from swarm_mj.world.object_specs import check_placement
 
         check_placement(src, cfg.objects.items, cfg.world.arena_size, cfg.world.obstacles)
 

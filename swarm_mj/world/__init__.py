@@ -5,10 +5,19 @@
     world.step(wheel_speeds)   # (N, 2) rad/s [left, right]; one control period
     world.poses, world.velocities, world.ir_ranges()
 
-See docs/world.md. Importing this package imports MuJoCo.
+See docs/world.md. Importing this package imports no MuJoCo: ``World`` is loaded (with
+MuJoCo) on first access, so that the MuJoCo-free modules (``config``, ``robot_specs``,
+``object_specs``) serve the experiment config's checks without it.
 """
 
 from swarm_mj.world.config import WorldConfig
-from swarm_mj.world.world import World
 
 __all__ = ["World", "WorldConfig"]
+
+
+def __getattr__(name: str):
+    if name == "World":
+        from swarm_mj.world.world import World  # imports MuJoCo
+
+        return World
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,8 +9,9 @@ import mujoco
 import numpy as np
 
 from swarm_mj.errors import UserError
-from swarm_mj.world import robot
 from swarm_mj.world.config import WorldConfig
+from swarm_mj.world.robot import add_floor_pairs, add_robot
+from swarm_mj.world.robot_specs import BODY_BIT, FLOOR_BIT, ROBOT_RADIUS
 
 WALL_THICKNESS = 0.02
 WALL_HALF_HEIGHT = 0.05
@@ -21,7 +22,7 @@ PLACEMENT_GAP = 0.004
 
 def _blocked(x: np.ndarray, y: np.ndarray, cfg: WorldConfig) -> np.ndarray:
     """True where a disc centred at (x, y) would come within the gap of an obstacle."""
-    clear = robot.ROBOT_RADIUS + PLACEMENT_GAP
+    clear = ROBOT_RADIUS + PLACEMENT_GAP
     out = np.zeros(np.shape(x), dtype=bool)
     for ob in cfg.obstacles:
         ox, oy = ob["pos"]
@@ -41,14 +42,14 @@ def _centre_box(cfg: WorldConfig) -> tuple[float, float]:
     if cfg.walls and (w > cfg.arena_size[0] + 1e-12 or h > cfg.arena_size[1] + 1e-12):
         raise UserError("config", "world.placement_size", f"{w} x {h} m",
                         f"a region inside the {cfg.arena_size[0]} x {cfg.arena_size[1]} m arena")
-    return (w / 2 - robot.ROBOT_RADIUS, h / 2 - robot.ROBOT_RADIUS)
+    return (w / 2 - ROBOT_RADIUS, h / 2 - ROBOT_RADIUS)
 
 
 def lattice_sites(cfg: WorldConfig) -> np.ndarray:
     """(K, 2) centres of a hexagonal packing at spacing 2R + gap inside the region, off the
     obstacles. K is the number of robots that the placement promises to fit."""
     ax, ay = _centre_box(cfg)
-    d = 2 * robot.ROBOT_RADIUS + PLACEMENT_GAP
+    d = 2 * ROBOT_RADIUS + PLACEMENT_GAP
     if ax < 0 or ay < 0:
         return np.zeros((0, 2))
     dy = d * math.sqrt(3) / 2
@@ -78,7 +79,7 @@ def place_robots(cfg: WorldConfig, rng: np.random.Generator) -> np.ndarray:
     if n == 0:
         return np.zeros((0, 3))
     ax, ay = _centre_box(cfg)
-    d = 2 * robot.ROBOT_RADIUS + PLACEMENT_GAP
+    d = 2 * ROBOT_RADIUS + PLACEMENT_GAP
     xy = None
     if n <= 0.3 * k:
         xy = _darts(n, ax, ay, d, cfg, rng, budget=30 * n + 1000)
@@ -139,8 +140,8 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False,
     wb = spec.worldbody
     wb.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE,
                 size=[W / 2 + 0.1, H / 2 + 0.1, 0.05], rgba=[0.82, 0.82, 0.8, 1],
-                contype=robot.FLOOR_BIT, conaffinity=robot.FLOOR_BIT)
-    bits = dict(contype=robot.BODY_BIT, conaffinity=robot.BODY_BIT, condim=3,
+                contype=FLOOR_BIT, conaffinity=FLOOR_BIT)
+    bits = dict(contype=BODY_BIT, conaffinity=BODY_BIT, condim=3,
                 friction=[0.5, 0.005, 0.0001])
     if cfg.walls:
         t = WALL_THICKNESS / 2
@@ -182,7 +183,7 @@ def build_spec(cfg: WorldConfig, poses: np.ndarray, physics_only: bool = False,
     add_robots(spec, poses, cfg.fidelity, cfg.ir_range, visuals=visuals, sites=sites,
                simple=simple)
     if cfg.fidelity == "wheeled":
-        robot.add_floor_pairs(spec, len(poses))
+        add_floor_pairs(spec, len(poses))
     spec.memory = memory_bytes(len(poses), cfg.fidelity)
     return spec
 
@@ -231,7 +232,7 @@ def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: 
     leaf = 10 ** digits
     if n <= leaf:
         for i, (x, y, yaw) in enumerate(poses):
-            robot.add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range,
+            add_robot(spec, i, float(x), float(y), float(yaw), fidelity, ir_range,
                             visuals=visuals, sites=sites, simple=simple)
         return
 
@@ -245,7 +246,7 @@ def add_robots(spec: mujoco.MjSpec, poses: np.ndarray, fidelity: str, ir_range: 
         sub = new_spec(f"obots{start}")
         for i in range(start, min(n, start + leaf)):
             x, y, yaw = poses[i]
-            robot.add_robot(sub, i, float(x), float(y), float(yaw), fidelity, ir_range,
+            add_robot(sub, i, float(x), float(y), float(yaw), fidelity, ir_range,
                             prefix=names(i), visuals=visuals, sites=sites, simple=simple)
         return sub
 

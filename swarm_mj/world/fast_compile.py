@@ -47,7 +47,9 @@ import tempfile
 import mujoco
 import numpy as np
 
-from swarm_mj.world import arena, robot
+from swarm_mj.world.arena import build_spec
+from swarm_mj.world.robot import add_robot, pose_fields
+from swarm_mj.world.robot_specs import IR_RANGE_DEFAULT
 
 #: Robots per compiled leaf: a multiple of 4 / gcd(3, 4) = 4 (the leaves' dofs start at
 #: multiples of 4), and small (each leaf's own constants pass is O(LEAF^2)).
@@ -185,8 +187,8 @@ class _Leaves:
             spec = mujoco.MjSpec()
             spec.compiler.degree = False
             for i in range(k):
-                robot.add_robot(spec, i, 0.0, 0.0, 0.0, "planar", robot.IR_RANGE_DEFAULT,
-                                visuals=False, sites=False)
+                add_robot(spec, i, 0.0, 0.0, 0.0, "planar", IR_RANGE_DEFAULT,
+                          visuals=False, sites=False)
             parts = [(spec.body(f"r{i}_robot"), spec.joint(f"r{i}_x"), spec.joint(f"r{i}_y"),
                       spec.joint(f"r{i}_yaw")) for i in range(k)]
             self.specs[k] = (spec, parts)
@@ -198,7 +200,7 @@ class _Leaves:
         spec, parts = self._spec(stop - start)
         for (b, jx, jy, jw), (x, y, yaw) in zip(parts, self.poses[start:stop].tolist(),
                                                 strict=True):
-            f = robot.pose_fields(x, y, yaw)  # as robot.add_robot sets them
+            f = pose_fields(x, y, yaw)  # as robot.add_robot sets them
             b.pos, b.quat = f["pos"], f["quat"]
             jx.axis, jx.ref = f["x_axis"], f["x_ref"]
             jy.axis, jy.ref = f["y_axis"], f["y_ref"]
@@ -212,7 +214,7 @@ def compile_planar(cfg, poses: np.ndarray) -> mujoco.MjModel | None:
     n = len(poses)
     if cfg.fidelity != "planar" or cfg.objects or n == 0:
         return None
-    fake = arena.build_spec(cfg, poses, physics_only=True, simple=True).compile()
+    fake = build_spec(cfg, poses, physics_only=True, simple=True).compile()
     body = np.array([mujoco.mj_name2id(fake, mujoco.mjtObj.mjOBJ_BODY, f"r{i}_robot")
                      for i in range(n)])
     # the structure assumed: the robots' trees are all there is, in order, 3 dofs each

@@ -4,7 +4,7 @@ Each kernel is the numpy path it replaces, operation for operation in the same o
 results are the same bits (``tests/world/test_raycast_kernels.py`` checks ``np.array_equal``
 with the reference on random and degenerate scenes):
 
-- :func:`sense` = ``World.ir_origins`` (``world.pose_sites_z``) + ``raycast.cast``: the IR
+- :func:`sense` = ``World.ir_origins`` (``ir_sites.pose_sites_z``) + ``raycast.cast``: the IR
   sites posed from the robot bodies, the rays normalised, against the static rectangles and
   circles within range, then against the other robots' circles. The robot-robot candidates
   come from a uniform grid of cells no smaller than the k-d tree's query radius (each robot
@@ -95,7 +95,7 @@ def _ray_rect(ox, oy, dx, dy, x0, y0, x1, y1):
 
 @numba.njit(cache=True, error_model="numpy")
 def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs):
-    """``world.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2). ``body`` (N,): the
+    """``ir_sites.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2). ``body`` (N,): the
     robots' body ids."""
     for i in range(body.shape[0]):
         b = body[i]

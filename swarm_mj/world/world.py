@@ -7,11 +7,25 @@ import time
 import mujoco
 import numpy as np
 
+import swarm_mj.world.fast_compile as fast_compile
+import swarm_mj.world.kernels as kernels
+import swarm_mj.world.raycast as raycast
 from swarm_mj import fpmath
 from swarm_mj.errors import RunError
-from swarm_mj.world import fast_compile, kernels, objects, raycast, robot
 from swarm_mj.world.arena import build_spec, place_robots
 from swarm_mj.world.config import WorldConfig
+from swarm_mj.world.ir_sites import ir_site_frames, pose_sites_z
+from swarm_mj.world.object_specs import placement_config
+from swarm_mj.world.objects import ObjectSet
+from swarm_mj.world.robot_specs import (
+    AXLE_TRACK,
+    BODY_BIT,
+    IR_ANGLES,
+    MAX_WHEEL_SPEED,
+    N_IR,
+    ROBOT_RADIUS,
+    WHEEL_RADIUS,
+)
 
 
 class World:
@@ -39,19 +53,19 @@ class World:
             their numpy reference paths. The same bits either way (tests check it).
     """
 
-    robot_radius = robot.ROBOT_RADIUS
-    wheel_radius = robot.WHEEL_RADIUS
-    axle_track = robot.AXLE_TRACK
-    max_wheel_speed = robot.MAX_WHEEL_SPEED
+    robot_radius = ROBOT_RADIUS
+    wheel_radius = WHEEL_RADIUS
+    axle_track = AXLE_TRACK
+    max_wheel_speed = MAX_WHEEL_SPEED
 
     def __init__(self, cfg: WorldConfig, rng: np.random.Generator):
         self.cfg = cfg
         self.n = cfg.n_robots
         self.ir_range = float(cfg.ir_range)
-        self.ir_angles = robot.IR_ANGLES.copy()
+        self.ir_angles = IR_ANGLES.copy()
         self.kernels = True
         t0 = time.perf_counter()
-        self.initial_poses = place_robots(objects.placement_config(cfg), rng)
+        self.initial_poses = place_robots(placement_config(cfg), rng)
         t1 = time.perf_counter()
         # big planar scenes: the same model byte for byte, without MuJoCo's O(N^2)
         # constants pass (world/fast_compile.py); None where it does not apply
@@ -60,7 +74,7 @@ class World:
         self.objects = None  # (fast_compile.applies: no objects)
         if model is None:
             spec = build_spec(cfg, self.initial_poses, physics_only=True)
-            self.objects = objects.ObjectSet.build(spec, cfg)  # None without objects
+            self.objects = ObjectSet.build(spec, cfg)  # None without objects
             t1 = time.perf_counter()
             model = spec.compile()
         self.model = model
@@ -111,7 +125,7 @@ class World:
         m = self.model
         rects, circles = [], []
         for g in range(m.ngeom):
-            if m.body_weldid[m.geom_bodyid[g]] != 0 or m.geom_contype[g] != robot.BODY_BIT:
+            if m.body_weldid[m.geom_bodyid[g]] != 0 or m.geom_contype[g] != BODY_BIT:
                 continue
             x, y = m.geom_pos[g, :2]
             if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
@@ -140,7 +154,7 @@ class World:
         """(spec, model, data, sensor addresses (N, 8)) of the full model, built once."""
         if self._visual is None:
             spec = build_spec(self.cfg, self.initial_poses)
-            objects.ObjectSet.build(spec, self.cfg)  # the same joints, in the same order
+            ObjectSet.build(spec, self.cfg)  # the same joints, in the same order
             # Compiling runs mj_forward once; its rangefinders (every ray against every
             # geom, O(N^2)) would be half the compile time at N = 3000 and are not read.
             flags = spec.option.disableflags
@@ -151,8 +165,8 @@ class World:
                 spec.option.disableflags = flags
             model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SENSOR
             sens = np.stack([self._ids(mujoco.mjtObj.mjOBJ_SENSOR, f"r{{}}_ir{k}", model)
-                             for k in range(robot.N_IR)], axis=1).reshape(self.n, robot.N_IR)
-            adr = model.sensor_adr[sens] if self.n else np.zeros((0, robot.N_IR), dtype=int)
+                             for k in range(N_IR)], axis=1).reshape(self.n, N_IR)
+            adr = model.sensor_adr[sens] if self.n else np.zeros((0, N_IR), dtype=int)
             self._visual = (spec, model, mujoco.MjData(model), adr)
         return self._visual
 
@@ -335,73 +349,3 @@ def _rows(ids: np.ndarray):
     if step < 1 or not np.array_equal(np.diff(ids), np.full(len(ids) - 1, step)):
         return ids
     return slice(int(ids[0]), int(ids[-1]) + 1, step)
-
-
-def ir_site_frames() -> tuple[np.ndarray, np.ndarray]:
-    """(8, 3) positions and (8, 4) unit quaternions of the IR sites in the body frame, as
-    MuJoCo compiles them (the same for every robot). Cached."""
-    global _SITE_FRAMES
-    if _SITE_FRAMES is None:
-        spec = mujoco.MjSpec()
-        spec.compiler.degree = False
-        robot.add_robot(spec, 0, 0.0, 0.0, 0.0, "planar", robot.IR_RANGE_DEFAULT)
-        m = spec.compile()
-        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"r0_ir{k}")
-               for k in range(robot.N_IR)]
-        _SITE_FRAMES = (m.site_pos[ids].copy(), m.site_quat[ids].copy())
-    return _SITE_FRAMES
-
-
-_SITE_FRAMES = None
-
-
-def pose_sites(xpos, xmat, xquat, site_pos, site_quat) -> tuple[np.ndarray, np.ndarray]:
-    """World (x, y) of sites fixed on bodies, as ``mj_kinematics`` computes them.
-
-    xpos (N, 3), xmat (N, 9), xquat (N, 4): the bodies' poses; site_pos (K, 3), site_quat
-    (K, 4): the sites in the body frame. Returns (N, K, 2) positions (``site_xpos[..., :2]``)
-    and (N, K, 2) x, y of the site z axes (``site_xmat[..., [2, 5]]``), with the operations
-    of MuJoCo's ``mj_local2Global`` in its order (``mju_mulMatVec3`` + ``mju_addTo3``;
-    ``mju_mulQuat``, ``mju_quat2Mat``), so the same bits for bodies rotated about z only
-    (planar robots; tests/world/test_physics_model.py checks it against MuJoCo)."""
-    m = xmat[:, None, :]
-    p = xpos[:, None, :]
-    v0, v1, v2 = site_pos[:, 0], site_pos[:, 1], site_pos[:, 2]
-    x = m[..., 0] * v0 + m[..., 1] * v1 + m[..., 2] * v2 + p[..., 0]
-    y = m[..., 3] * v0 + m[..., 4] * v1 + m[..., 5] * v2 + p[..., 1]
-    a = xquat[:, None, :]
-    a0, a1, a2, a3 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    b0, b1, b2, b3 = site_quat[:, 0], site_quat[:, 1], site_quat[:, 2], site_quat[:, 3]
-    q0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3
-    q1 = a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2
-    q2 = a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1
-    q3 = a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0
-    zx = 2 * (q1 * q3 + q0 * q2)
-    zy = 2 * (q2 * q3 - q0 * q1)
-    return np.stack([x, y], axis=-1), np.stack([zx, zy], axis=-1)
-
-
-def pose_sites_z(xpos, xmat, xquat, site_pos, site_quat) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`pose_sites` for bodies rotated about z only and sites whose quaternion has no
-    z component (``site_quat[:, 3] == 0``: horizontal z axes, as the IR sites): the same
-    values with the terms that are exact zeros left out (``xquat[:, 1:3]``, ``xmat[:, [2,
-    5]]`` and ``site_quat[:, 3]``; adding or subtracting an exact zero changes no bit of a
-    non-zero float, and a zero result may differ only in its sign, which the ray cast treats
-    alike). Half the numpy passes of :func:`pose_sites`; tests/world/test_physics_model.py
-    checks the two equal."""
-    p0, p1 = xpos[:, 0:1], xpos[:, 1:2]
-    m0, m1, m3, m4 = xmat[:, 0:1], xmat[:, 1:2], xmat[:, 3:4], xmat[:, 4:5]
-    a0, a3 = xquat[:, 0:1], xquat[:, 3:4]
-    v0, v1 = site_pos[:, 0], site_pos[:, 1]
-    b0, b1, b2 = site_quat[:, 0], site_quat[:, 1], site_quat[:, 2]
-    out = np.empty((len(xpos), len(site_pos), 2))
-    dirs = np.empty((len(xpos), len(site_pos), 2))
-    np.add(m0 * v0 + m1 * v1, p0, out=out[..., 0])
-    np.add(m3 * v0 + m4 * v1, p1, out=out[..., 1])
-    q0 = a0 * b0
-    q1 = a0 * b1 - a3 * b2
-    q2 = a0 * b2 + a3 * b1
-    q3 = a3 * b0
-    np.multiply(2, q1 * q3 + q0 * q2, out=dirs[..., 0])
-    np.multiply(2, q2 * q3 - q0 * q1, out=dirs[..., 1])
-    return out, dirs

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from swarm_mj.world import World, WorldConfig, kernels, raycast
-from swarm_mj.world.objects import check_item
-from swarm_mj.world.world import ir_site_frames, pose_sites_z
+from swarm_mj.world.ir_sites import ir_site_frames, pose_sites_z
+from swarm_mj.world.object_specs import check_item
 
 R = 0.054  # robot radius
 REACH = R + 1e-3

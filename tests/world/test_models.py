@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.cli import main as cli_main
-from swarm_mj.world import World, WorldConfig, robot
+from swarm_mj.world import World, WorldConfig, robot_specs
 
 MODELS = Path(__file__).resolve().parents[2] / "models" / "psiswarm"
 
@@ -55,7 +55,7 @@ def test_template_matches_code_built_robot(fidelity):
     for k in range(8):
         local = m.site_pos[m.site(f"r0_ir{k}").id]
         np.testing.assert_allclose(tpl.site(f"ir{k}").pos, local, atol=1e-6)
-        assert tpl.sensor(f"ir{k}").cutoff[0] == pytest.approx(robot.IR_RANGE_DEFAULT)
+        assert tpl.sensor(f"ir{k}").cutoff[0] == pytest.approx(robot_specs.IR_RANGE_DEFAULT)
     assert body_pos[2] == 0.0 and rot.shape == (2, 2)
     np.testing.assert_allclose(tpl.body("robot").mass, m.body("r0_robot").mass)
     assert tpl.opt.timestep == pytest.approx(world.cfg.dt)
@@ -71,10 +71,10 @@ def test_scene_loads():
 
 def test_geometry_facts():
     """Wheels inside the shell's footprint and below the IR height; IR on the rim."""
-    assert robot.AXLE_TRACK / 2 + robot.WHEEL_HALF_WIDTH < robot.ROBOT_RADIUS
-    assert 2 * robot.WHEEL_RADIUS < robot.IR_HEIGHT < robot.SHELL_Z[1]
-    assert robot.MAX_WHEEL_SPEED * robot.WHEEL_RADIUS == pytest.approx(0.2)
-    assert len(robot.IR_ANGLES) == 8
+    assert robot_specs.AXLE_TRACK / 2 + robot_specs.WHEEL_HALF_WIDTH < robot_specs.ROBOT_RADIUS
+    assert 2 * robot_specs.WHEEL_RADIUS < robot_specs.IR_HEIGHT < robot_specs.SHELL_Z[1]
+    assert robot_specs.MAX_WHEEL_SPEED * robot_specs.WHEEL_RADIUS == pytest.approx(0.2)
+    assert len(robot_specs.IR_ANGLES) == 8
 
 
 @pytest.mark.parametrize("fidelity", ["planar", "wheeled"])

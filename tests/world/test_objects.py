@@ -8,7 +8,12 @@ import pytest
 
 from swarm_mj.errors import UserError
 from swarm_mj.world import World, WorldConfig
-from swarm_mj.world.objects import check_goal, check_item, check_placement, footprint_radius
+from swarm_mj.world.object_specs import (
+    check_goal,
+    check_item,
+    check_placement,
+    footprint_radius,
+)
 
 BOX = check_item("t.toml", "objects.items[0]", {"kind": "box", "pos": [0.0, 0.0],
                                                 "size": [0.1, 0.06, 0.04], "mass": 0.6,

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.world import World, WorldConfig
-from swarm_mj.world.world import pose_sites, pose_sites_z
+from swarm_mj.world.ir_sites import pose_sites, pose_sites_z
 
 
 def _world(fidelity, n=40, seed=3):
