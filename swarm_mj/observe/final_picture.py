@@ -17,11 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from swarm_mj.observe import colors, move_layer
-from swarm_mj.observe import framing as framing_mod
+import swarm_mj.observe.colors as colors
+import swarm_mj.observe.framing as framing_mod
+import swarm_mj.observe.move_layer as move_layer
 from swarm_mj.observe.base import Frame, SceneInfo
-from swarm_mj.observe.draw2d import FULL_OVERLAY, MIN_OVERLAY_PX, Overlay, even_size
+from swarm_mj.observe.draw2d import FULL_OVERLAY, MIN_OVERLAY_PX, Overlay
 from swarm_mj.observe.legend import legend_entries
+from swarm_mj.observe.raster import even_size
 
 DPI = 100.0  # pixels per inch of the figure: size in pixels / DPI = size in inches
 

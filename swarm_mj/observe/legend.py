@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swarm_mj.observe import colors
+import swarm_mj.observe.colors as colors
 from swarm_mj.observe.base import STATE_NAMES
 
 

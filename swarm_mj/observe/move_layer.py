@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_mj.observe.base import Frame, SceneInfo
+from swarm_mj.observe.raster import draw_discs, draw_segments
 
 #: Role colours, role code 1, 2, ... (cycled).
 ROLE_RGB = np.array([(20, 20, 20), (230, 140, 0), (150, 40, 170), (0, 150, 160),
@@ -48,8 +49,6 @@ def _corners(pose: np.ndarray, hx: float, hy: float) -> np.ndarray:
 def draw_top_down(canvas, img: np.ndarray, frame: Frame, layer: str) -> None:
     """Draw on the map image ``img`` of a :class:`~.draw2d.TopDownCanvas`: ``layer``
     ``"under"`` (goal zones and objects, before the robots) or ``"over"`` (role marks)."""
-    from swarm_mj.observe.draw2d import draw_discs, draw_segments
-
     scene = canvas.scene
     if layer == "under":
         for goal in scene.goals:

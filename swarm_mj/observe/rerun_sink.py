@@ -24,7 +24,8 @@ Entities (one batched call per entity per tick; timelines ``step`` and ``sim_tim
 ``log/events``             TextLog, all events of a tick in one ``send_columns`` call
 ``metrics/<name>``         Scalars: links, structure_size, kinetic_energy, messages_sent,
                            messages_dropped (and any other metric given); the blueprint
-                           plots them in METRIC_VIEWS, one plot per scale
+                           (:mod:`.rerun_blueprint`) plots them in METRIC_VIEWS, one plot
+                           per scale
 ``summary`` (static)       TextDocument: the run's metrics.json, at close
 =========================  ==================================================================
 
@@ -32,6 +33,8 @@ Modes: ``save`` (an .rrd file), ``spawn`` (a local viewer, needs the ``rerun`` b
 rerun-sdk on PATH) and ``serve`` (a gRPC server bound to 127.0.0.1 only; connect with
 ``rerun rerun+http://127.0.0.1:PORT/proxy``, through an SSH tunnel from another machine).
 ``rr.serve_grpc`` and the web viewer bind 0.0.0.0 in 0.41, so neither is used.
+
+The robots' labels and tooltip details are made by :mod:`.robot_labels`.
 
 Colours: :func:`swarm_mj.observe.colors.viewer_rgb`, contrast ratio >= 3 on the dark and
 the light theme's background.
@@ -47,114 +50,20 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+import swarm_mj.observe.colors as colors
+import swarm_mj.observe.move_layer as move_layer
 from swarm_mj.errors import RunError
-from swarm_mj.observe import colors, move_layer
-from swarm_mj.observe.base import BUSY, CLOSED, OPEN, STATE_NAMES, Frame, SceneInfo
+from swarm_mj.observe.base import STATE_NAMES, Frame, SceneInfo
+from swarm_mj.observe.rerun_blueprint import default_blueprint
+from swarm_mj.observe.robot_labels import robot_details, robot_labels
 
 MODES = ("save", "spawn", "serve")
-METRICS = ("links", "structure_size", "kinetic_energy", "messages_sent", "messages_dropped")
-_PORT_STATE = {OPEN: "open", BUSY: "busy", CLOSED: "closed"}
 
-#: The metrics plots of the default blueprint: (title, metric names). Series in one plot
-#: share a scale (links and structure size are both at most N; the cumulative message counts
-#: reach thousands, the kinetic energy is of order 1e-4 J), so none is flattened by another.
-#: Metrics not named here are plotted together in "other metrics".
-METRIC_VIEWS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("structure (links, robots)", ("links", "structure_size")),
-    ("robots done (local stop)", ("robots_done",)),
-    ("link crossings", ("link_crossings",)),
-    ("body extension (0-1)", ("body_extension",)),
-    ("kinetic energy (J)", ("kinetic_energy",)),
-    ("messages sent (cumulative)", ("messages_sent",)),
-    ("messages dropped (cumulative)", ("messages_dropped",)),
-)
 #: rerun's 2D draw order: points (robots) are drawn at 30, lines at 20 by default; links go
 #: on top of the robots they join.
 LINK_DRAW_ORDER = 35.0
 #: Labels are drawn next to the robots (not only in the tooltip) up to this many robots.
 SHOW_LABELS_MAX = 40
-
-
-def default_blueprint(metric_names=None):
-    """Top view (2D) on the left; on the right one time series per scale (METRIC_VIEWS,
-    stacked) above the event log; the time panel follows the latest data (a finished
-    recording opens at its end). ``metric_names``: the metrics the run logs (default the
-    METRICS); those of no METRIC_VIEWS entry share an "other metrics" plot, which exists
-    only when there are some."""
-    import rerun.blueprint as rrb
-
-    names_logged = list(METRICS if metric_names is None else metric_names)
-    known = [name for _, names in METRIC_VIEWS for name in names]
-    plots = [
-        rrb.TimeSeriesView(name=title, origin="/metrics", contents=[f"/metrics/{n}" for n in names])
-        for title, names in METRIC_VIEWS
-        if set(names) & set(names_logged)
-    ]
-    if set(names_logged) - set(known):
-        plots.append(
-            rrb.TimeSeriesView(
-                name="other metrics",
-                origin="/metrics",
-                contents=["+ /metrics/**"] + [f"- /metrics/{n}" for n in known],
-            )
-        )
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial2DView(name="top view", origin="/", contents=["/world/**"]),
-            rrb.Vertical(
-                rrb.Vertical(*plots),
-                rrb.TextLogView(name="events", origin="/log"),
-                row_shares=[4, 1],
-            ),
-            column_shares=[3, 2],
-        ),
-        rrb.TimePanel(timeline="sim_time", play_state="following", state="collapsed"),
-        collapse_panels=True,
-    )
-
-
-def state_name(code: int) -> str:
-    """The growth core's name of robot state ``code`` (the code itself if unknown)."""
-    return STATE_NAMES[code] if 0 <= code < len(STATE_NAMES) else str(code)
-
-
-def _gradient(grad: np.ndarray, i: int, p: int) -> int:
-    return int(grad[i, p]) if grad.ndim == 2 and p < grad.shape[1] else -1
-
-
-def robot_labels(frame: Frame, port_names: tuple[str, ...]) -> list[str]:
-    """One single-line label per robot: index and, per port type, the gradient ("-" when
-    undefined), e.g. ``"r3 X:2 Y:-"``. The state is the colour; the details are in
-    :func:`robot_details`."""
-    grad = np.asarray(frame.gradients)
-    out = []
-    for i in range(len(np.asarray(frame.robot_state))):
-        parts = [f"r{i}"]
-        for p, port in enumerate(port_names):
-            g = _gradient(grad, i, p)
-            parts.append(f"{port}:{g if g >= 0 else '-'}")
-        out.append(" ".join(parts))
-    return out
-
-
-def robot_details(frame: Frame, port_names: tuple[str, ...]) -> dict[str, list[str]]:
-    """Per robot, for the hover tooltip (one component = one line there): ``state`` (its
-    name) and ``port_<name>`` (``"in open, out busy, gradient 0"``)."""
-    ps = np.asarray(frame.port_states)
-    grad = np.asarray(frame.gradients)
-    states = [state_name(int(s)) for s in np.asarray(frame.robot_state)]
-    out = {"state": states}
-    for p, port in enumerate(port_names):
-        col = []
-        for i in range(len(states)):
-            if ps.ndim == 3 and p < ps.shape[1]:
-                pin = _PORT_STATE.get(int(ps[i, p, 0]), "?")
-                pout = _PORT_STATE.get(int(ps[i, p, 1]), "?")
-                col.append(f"in {pin}, out {pout}, gradient {_gradient(grad, i, p)}")
-            else:
-                col.append("")
-        out[f"port_{port}"] = col
-    return out
 
 
 class RerunObserver:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import contextlib
 
-from swarm_mj.observe import colors
+import swarm_mj.observe.colors as colors
 
 
 def hex_rgb(rgb) -> str:

@@ -21,13 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
+import swarm_mj.observe.colors as colors
+import swarm_mj.observe.framing as framing_mod
 from swarm_mj.errors import RunError
-from swarm_mj.observe import colors
-from swarm_mj.observe import framing as framing_mod
 from swarm_mj.observe._video import FrameClock, open_mp4, write_frames
 from swarm_mj.observe.base import Frame, SceneInfo
-from swarm_mj.observe.draw2d import even_size
 from swarm_mj.observe.headless import ensure_headless_gl
+from swarm_mj.observe.raster import even_size
 
 CAMERA = "top"
 #: Factor on the diffuse light of every light of the scene (the arena's sun plus MuJoCo's
@@ -60,7 +60,7 @@ def _matte(g) -> None:
 def robot_top_z() -> float:
     """z (m) just above a robot's top: the white top disc ends 2 mm above the shell, the
     heading box 3.5 mm; a state disc here leaves the heading box's tip visible."""
-    from swarm_mj.world.robot import SHELL_Z
+    from swarm_mj.world.robot_specs import SHELL_Z
 
     return SHELL_Z[1] + 0.0025
 
@@ -111,7 +111,7 @@ class Video3DObserver:
         size: (width, height) in pixels, rounded down to even numbers; the model's offscreen
             buffer (``visual.global.offwidth/offheight``) must be at least this big.
         marker_height: z (m) of the state discs and link capsules; default the robots' top
-            (``swarm_mj.world.robot.SHELL_Z``).
+            (``swarm_mj.world.robot_specs.SHELL_Z``).
         camera: a camera of the model to render from (e.g. "top"); None (default) = a free
             camera straight above the view box given by ``framing``.
         framing: "flock" (follow the flock) or "arena" (the whole arena), with camera None.

@@ -10,8 +10,9 @@ from pixels import count_near, not_blank
 
 from swarm_mj.observe import colors
 from swarm_mj.observe.base import Frame
-from swarm_mj.observe.draw2d import TopDownCanvas, draw_segments, even_size
+from swarm_mj.observe.draw2d import TopDownCanvas
 from swarm_mj.observe.final_picture import FinalPictureObserver
+from swarm_mj.observe.raster import draw_segments, even_size
 
 
 def test_even_size():

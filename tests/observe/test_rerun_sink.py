@@ -9,7 +9,8 @@ import pytest
 from observe_synth import make_scene, run_observer, summary_of
 
 from swarm_mj.observe.base import STATE_NAMES
-from swarm_mj.observe.rerun_sink import RerunObserver, robot_details, robot_labels
+from swarm_mj.observe.rerun_sink import RerunObserver
+from swarm_mj.observe.robot_labels import robot_details, robot_labels
 
 rr = pytest.importorskip("rerun")
 from rerun.chunk import RrdReader  # noqa: E402
