@@ -537,6 +537,8 @@ def run_trial(
         "seed": seed,
         "fidelity": cfg.world.fidelity,
         "n_robots": trial.n,
+        "genome": trial.genome.name,
+        "target_size": len(trial.target),
         "completed": completed,
         "phenotype": info.phenotype if info else "partial",
         "t_complete_s": _round_time(t_complete),

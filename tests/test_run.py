@@ -24,13 +24,15 @@ def test_run_writes_metrics_config_and_picture(tmp_path):
     res = cli("run", FIG5, "--seed", "14", "--out", str(tmp_path), "--quiet")
     assert res.returncode == 0, res.stderr
     m = json.loads((tmp_path / "metrics.json").read_text())
-    assert set(m) == {"experiment", "seed", "fidelity", "n_robots", "completed", "phenotype",
-                      "t_complete_s", "t_equilibrium_s", "sim_time_s", "wall_time_s", "links",
+    assert set(m) == {"experiment", "seed", "fidelity", "n_robots", "genome", "target_size",
+                      "completed", "phenotype", "t_complete_s", "t_equilibrium_s",
+                      "sim_time_s", "wall_time_s", "links",
                       "state_hash", "versions", "killed", "stalled", "muted", "t_repaired_s",
                       "t_local_stop_s", "robots_done", "shape"}
     assert (m["killed"], m["t_repaired_s"]) == ([], None)  # faults are off by default
     assert (m["experiment"], m["seed"], m["fidelity"], m["n_robots"]) == (
         "fig5_creature", 14, "planar", 20)
+    assert (m["genome"], m["target_size"]) == ("creature", 9)
     assert m["completed"] and m["phenotype"] == "match" and len(m["links"]) == 8
     assert m["t_complete_s"] <= m["t_equilibrium_s"] <= m["sim_time_s"] <= 600
     assert set(m["versions"]) == {"swarm_mj", "mujoco", "numpy", "numba", "scipy", "python"}

@@ -6,7 +6,9 @@ success rate with its 95 % Wilson interval, median and IQR of ``t_complete_s`` a
 ``t_equilibrium_s``. Plots: the success rate (with its interval) against each swept
 dimension, the distribution of ``t_complete_s`` per grid point, and a heat map of the
 success rate when the grid has two dimensions. A campaign over structure sizes also gets
-the power-law fits of its times against size (:mod:`swarm_mj.campaign.scaling`).
+the power-law fits of its times against size (:mod:`swarm_mj.campaign.scaling`). Nothing is
+re-run or re-loaded: the trials' records carry what the report needs (for the scaling, each
+trial's genome and target size), so a report is built without MuJoCo.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from swarm_mj.campaign.figures import new_figure
 from swarm_mj.campaign.stats import PointSummary, quartiles, summarise_rows
 from swarm_mj.errors import UserError
 from swarm_mj.observe.style import SERIES
@@ -142,19 +145,6 @@ def _numeric(values: list) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
 
 
-def _figure(width: float = 6.4, height: float = 4.0):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from swarm_mj.observe.style import apply_matplotlib_style
-
-    apply_matplotlib_style()
-    fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
-    return plt, fig, ax
-
-
 def plot_success(manifest: dict, summaries, dim_index: int, path: Path) -> None:
     """Success rate with its 95 % interval against dimension ``dim_index``, one line per
     combination of the other dimensions' values."""
@@ -162,7 +152,7 @@ def plot_success(manifest: dict, summaries, dim_index: int, path: Path) -> None:
     dim = dims[dim_index]
     other_dims = [d for i, d in enumerate(dims) if i != dim_index]
     others = [k for d in other_dims for k in d["keys"]]
-    plt, fig, ax = _figure()
+    plt, fig, ax = new_figure()
     # numbers on a numeric axis: a single key's, or the first key's of a zip
     xs_all = [v[0] for v in dim["values"]]
     numeric = not dim.get("labels") and _numeric(xs_all) and len(set(xs_all)) == len(xs_all)
@@ -215,7 +205,7 @@ def plot_success(manifest: dict, summaries, dim_index: int, path: Path) -> None:
 
 def plot_times(manifest: dict, rows: list[dict], path: Path) -> None:
     """The distribution of ``t_complete_s`` per grid point (box plot with the trials)."""
-    plt, fig, ax = _figure(max(6.4, 0.45 * len(manifest["points"]) + 2), 4.4)
+    plt, fig, ax = new_figure(max(6.4, 0.45 * len(manifest["points"]) + 2), 4.4)
     data, labels = [], []
     for p in manifest["points"]:
         data.append([r["t_complete_s"] for r in rows if r["point"] == p["index"]
@@ -246,7 +236,7 @@ def plot_heatmap(manifest: dict, summaries, path: Path) -> None:
     import numpy as np
 
     d0, d1 = manifest["dimensions"]
-    plt, fig, ax = _figure(6.4, 4.8)
+    plt, fig, ax = new_figure(6.4, 4.8)
     grid = np.full((len(d0["values"]), len(d1["values"])), np.nan)
     text = {}
     i_of = {_key(v): i for i, v in enumerate(d0["values"])}

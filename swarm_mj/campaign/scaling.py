@@ -10,9 +10,12 @@ with its 95 % interval from Student's t distribution with ``k - 2`` degrees of f
 (``k`` trials), and the prefactor ``a`` (s). Each trial is one observation, so the
 interval reflects the spread between seeds as well as between sizes.
 
-The structure size of a grid point comes from its configuration (the genome and its
-parameters, through :func:`swarm_mj.growth.phenotype.target_structure`), not from the
-trials, so it is the target's size whatever the trials grew.
+The structure size of a grid point is its genome's target size, not what the trials grew:
+every trial records it (``genome`` and ``target_size`` in its metrics, from the genome and
+its parameters, :func:`swarm_mj.growth.phenotype.target_structure`), and the report reads it
+from the results alone. Only for the results of a store written before trials recorded it
+is it computed again from each grid point's configuration (which loads the experiment
+files and genomes).
 """
 
 from __future__ import annotations
@@ -67,9 +70,38 @@ def fit_power_law(sizes, times) -> PowerLawFit | None:
                        len(np.unique(n)))
 
 
-def point_structures(manifest: dict) -> dict[int, tuple[str, int]]:
+def point_structures(manifest: dict, rows: list[dict] | None = None
+                     ) -> dict[int, tuple[str, int]]:
+    """``{point index: (family, structure size)}`` of a campaign's grid points; the family
+    is the genome's name. From the trials' results ``rows`` when they carry it
+    (:func:`recorded_structures`), else from the configuration of every point of the
+    manifest (``sweep.json``; :func:`configured_structures`)."""
+    if rows is not None:
+        recorded = recorded_structures(rows)
+        if recorded is not None:
+            return recorded
+    return configured_structures(manifest)
+
+
+def recorded_structures(rows: list[dict]) -> dict[int, tuple[str, int]] | None:
+    """``{point index: (genome, target_size)}`` as the trials recorded them, over the points
+    that have such a trial; None when a trial that ran lacks them (a store written before
+    trials recorded them). Error records without metrics are skipped."""
+    out = {}
+    for r in rows:
+        family, size = r.get("genome"), r.get("target_size")
+        if family is None or size is None:
+            if r["status"] == "ok":
+                return None
+            continue
+        out[int(r["point"])] = (str(family), int(size))
+    return out
+
+
+def configured_structures(manifest: dict) -> dict[int, tuple[str, int]]:
     """``{point index: (family, structure size)}`` for every grid point of a campaign's
-    manifest (``sweep.json``); the family is the genome's name."""
+    manifest (``sweep.json``), from its configuration: loads every point's experiment file
+    and genome (the way for stores whose trials did not record them)."""
     from swarm_mj.campaign.spec import EXPERIMENT_KEY
     from swarm_mj.config import load_experiment
     from swarm_mj.feasibility import experiment_genome
@@ -89,7 +121,7 @@ def point_structures(manifest: dict) -> dict[int, tuple[str, int]]:
 def scaling_data(manifest: dict, rows: list[dict]) -> dict[str, dict[str, list[tuple]]]:
     """``{family: {time key: [(size, time), ...]}}`` over the successful trials, or ``{}``
     when no family has :data:`MIN_SIZES` sizes (a campaign that is not about scale)."""
-    structures = point_structures(manifest)
+    structures = point_structures(manifest, rows)
     sizes: dict[str, set[int]] = {}
     for family, size in structures.values():
         sizes.setdefault(family, set()).add(size)
@@ -123,10 +155,10 @@ def plot_scaling(name: str, data, fitted, path: Path) -> None:
     its exponent and interval in the legend."""
     import numpy as np
 
-    from swarm_mj.campaign.report import _figure
+    from swarm_mj.campaign.figures import new_figure
     from swarm_mj.observe.style import SERIES
 
-    plt, fig, _ = _figure(10.0, 4.2)
+    plt, fig, _ = new_figure(10.0, 4.2)
     fig.clear()
     axes = fig.subplots(1, 2, sharey=True)
     for ax, key in zip(axes, TIMES, strict=True):
@@ -164,9 +196,9 @@ def plot_scaling(name: str, data, fitted, path: Path) -> None:
 def scaling_section(manifest: dict, rows: list[dict], folder: Path) -> list[str]:
     """The report's *Scaling* section (Markdown lines) with its plot ``scaling.png`` in
     ``folder``, or ``[]`` when the sweep varies neither the genome nor the experiment file,
-    or when no family has :data:`MIN_SIZES` structure sizes. When the
-    experiment files of the points can no longer be read (the report is rebuilt elsewhere),
-    the section says so in one line."""
+    or when no family has :data:`MIN_SIZES` structure sizes. When the sizes must come from
+    the points' experiment files (results of an older store) and these can no longer be
+    read (the report is rebuilt elsewhere), the section says so in one line."""
     from swarm_mj.campaign.spec import EXPERIMENT_KEY
     from swarm_mj.errors import UserError
 

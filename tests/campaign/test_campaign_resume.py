@@ -62,6 +62,13 @@ def test_results_table_columns_and_no_resume(tmp_path):
     assert table.seed.tolist() == [0, 1, 0, 1] and set(table.status) == {"ok"}
     assert table.n_links.tolist() == [len(result.records[t]["metrics"]["links"])
                                       for t in table.trial_id]
+    # what the report needs is in the results: it is built from them without MuJoCo
+    assert table.genome.tolist() == ["creature"] * 4 and table.target_size.tolist() == [9] * 4
+    code = ("import sys\nfrom swarm_mj.cli import main\n"
+            f"assert main(['report', {str(tmp_path / 'out')!r}]) == 0\n"
+            "assert 'mujoco' not in sys.modules, 'mujoco imported'\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
     csv = pd.read_csv(tmp_path / "out" / "results.csv")
     assert csv.trial_id.tolist() == table.trial_id.tolist()
     again = run_campaign(sweep, tmp_path / "out", SerialExecutor(), quiet=True, resume=False)

@@ -2,6 +2,8 @@
 
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -61,10 +63,12 @@ def test_the_scaling_sweep_sizes_are_its_documented_structures():
                    ("creature", 9), ("creature", 37), ("creature", 73), ("creature", 151)]
 
 
-def test_a_campaign_over_sizes_gets_a_scaling_section_and_plot(tmp_path):
-    exp = ROOT / "experiments" / "scaling_chain.toml"
+def sizes_folder(folder: Path, experiment: str, recorded: bool) -> Path:
+    """A campaign over chains of 9, 19 and 37 robots, 4 seeds each (the fourth fails);
+    ``recorded``: the trials carry ``genome`` and ``target_size``, as they do since they
+    record them (else the results of an older store)."""
     sizes = [9, 19, 37]
-    points = [{"index": i, "values": {"genome.params": {"xN": x}}, "experiment": str(exp),
+    points = [{"index": i, "values": {"genome.params": {"xN": x}}, "experiment": experiment,
                "label": None} for i, x in enumerate(sizes)]
     rows = []
     for i, x in enumerate(sizes):
@@ -76,24 +80,51 @@ def test_a_campaign_over_sizes_gets_a_scaling_section_and_plot(tmp_path):
                          "phenotype": "match" if ok else "partial", "t_complete_s": t,
                          "t_equilibrium_s": None if t is None else 2 * t, "sim_time_s": 9.0,
                          "wall_time_s": 1.0, "n_links": x - 1, "state_hash": "h",
-                         "genome.params": json.dumps({"xN": x})})
+                         "genome.params": json.dumps({"xN": x}),
+                         **({"genome": "chain", "target_size": x} if recorded else {})})
     manifest = {"name": "sizes", "source": "s.toml", "description": "", "seeds": [0, 1, 2, 3],
                 "overrides": [], "set": {}, "points": points,
                 "dimensions": [{"keys": ["genome.params"],
                                 "values": [[{"xN": x}] for x in sizes], "labels": None}]}
-    (tmp_path / "sweep.json").write_text(json.dumps(manifest))
-    write_tables(rows, tmp_path, ["genome.params"])
-    text = build_report(tmp_path).read_text()
+    (folder / "sweep.json").write_text(json.dumps(manifest))
+    write_tables(rows, folder, ["genome.params"])
+    return folder
+
+
+#: t = 0.25 n^2 (1 + 0.05 s) for s = 0, 1, 2: the slope is 2 exactly (the seed factor is
+#: the same at every size). By hand: residuals log(1.00, 1.05, 1.10) - 0.04803 at each
+#: size, squares 0.004543 x 3 sizes / 7 dof = 0.001947; sxx = 3 x 1.0003 (log 9, 19, 37);
+#: se = sqrt(0.001947 / 3.001) = 0.02547; t(0.975, 7) = 2.3646 -> half-width 0.060;
+#: a = 0.25 x the geometric mean of (1, 1.05, 1.1) = 0.262
+SIZES_FITS = ("| chain | t_complete_s | 9, 19, 37 | 9 | 2.00 (1.94 to 2.06) | 0.262 |",
+              "| chain | t_equilibrium_s | 9, 19, 37 | 9 | 2.00 (1.94 to 2.06) | 0.525 |")
+
+
+def test_a_campaign_over_sizes_gets_a_scaling_section_and_plot(tmp_path):
+    """Results of an older store (no genome and target size in the trials): the sizes
+    come from the points' experiment files."""
+    exp = ROOT / "experiments" / "scaling_chain.toml"
+    text = build_report(sizes_folder(tmp_path, str(exp), recorded=False)).read_text()
     assert "## Scaling" in text
-    # t = 0.25 n^2 (1 + 0.05 s) for s = 0, 1, 2: the slope is 2 exactly (the seed factor is
-    # the same at every size). By hand: residuals log(1.00, 1.05, 1.10) - 0.04803 at each
-    # size, squares 0.004543 x 3 sizes / 7 dof = 0.001947; sxx = 3 x 1.0003 (log 9, 19, 37);
-    # se = sqrt(0.001947 / 3.001) = 0.02547; t(0.975, 7) = 2.3646 -> half-width 0.060;
-    # a = 0.25 x the geometric mean of (1, 1.05, 1.1) = 0.262
-    assert "| chain | t_complete_s | 9, 19, 37 | 9 | 2.00 (1.94 to 2.06) | 0.262 |" in text
-    assert "| chain | t_equilibrium_s | 9, 19, 37 | 9 | 2.00 (1.94 to 2.06) | 0.525 |" in text
+    for line in SIZES_FITS:
+        assert line in text
     image = iio.imread(tmp_path / "scaling.png")
     assert image.shape[1] > 800 and image[..., :3].std() > 10
+
+
+def test_the_scaling_section_comes_from_the_results_alone_without_mujoco(tmp_path):
+    """Trials that record their genome and target size: the report reads neither the
+    experiment files (here long gone) nor the genomes, and imports no MuJoCo."""
+    folder = sizes_folder(tmp_path, str(tmp_path / "gone.toml"), recorded=True)
+    code = ("import sys\nfrom swarm_mj.cli import main\n"
+            f"assert main(['report', {str(folder)!r}]) == 0\n"
+            "assert 'mujoco' not in sys.modules, 'mujoco imported'\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    text = (folder / "report.md").read_text()
+    assert "## Scaling" in text and "Not computed" not in text
+    for line in SIZES_FITS:
+        assert line in text
 
 
 def test_a_campaign_that_does_not_vary_the_genome_has_no_scaling_section(tmp_path):
