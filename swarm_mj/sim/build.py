@@ -81,7 +81,7 @@ def locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
         return None
     from swarm_mj.controller.locomotion import Locomotion, LocomotionParams
     from swarm_mj.growth.roles import role_code
-    from swarm_mj.world.objects import footprint_radius
+    from swarm_mj.world.object_specs import footprint_radius
 
     items = cfg.objects.items
     return Locomotion(LocomotionParams(

@@ -54,6 +54,8 @@ class TrialMetrics:
     seed: int
     fidelity: str
     n_robots: int
+    genome: str = ""  # the genome's name (campaign reports size structures from it)
+    target_size: int = 0  # robots in the target structure
     completed: bool = False
     phenotype: str = "partial"
     t_complete_s: float | None = None
@@ -80,7 +82,8 @@ class TrialMetrics:
         ``interrupted`` only when set)."""
         out = {
             "experiment": self.experiment, "seed": self.seed, "fidelity": self.fidelity,
-            "n_robots": self.n_robots, "completed": self.completed,
+            "n_robots": self.n_robots, "genome": self.genome,
+            "target_size": self.target_size, "completed": self.completed,
             "phenotype": self.phenotype, "t_complete_s": self.t_complete_s,
             "t_equilibrium_s": self.t_equilibrium_s, "t_local_stop_s": self.t_local_stop_s,
             "robots_done": self.robots_done, "sim_time_s": self.sim_time_s, **self.faults,

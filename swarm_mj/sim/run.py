@@ -45,7 +45,8 @@ def run_trial(
     trial.start()
     frame = info = None
     record = TrialMetrics(experiment=cfg.name, seed=seed, fidelity=cfg.world.fidelity,
-                          n_robots=trial.n)
+                          n_robots=trial.n, genome=trial.genome.name,
+                          target_size=len(trial.target))
     next_report = 0.0
     try:
         while trial.sim_time < cfg.stop.max_time - 1e-9:
