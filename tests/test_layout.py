@@ -10,9 +10,9 @@
   of a package whose ``__init__`` imports anything would be on a circle with it).
 - (b) No module of ``swarm_mj`` is over :data:`MAX_LINES` lines.
 - (c) Loading and validating an experiment imports no MuJoCo.
-- (d) The growth core imports nothing of the world, the pictures, the simulation loop, the
-  shape metrics, nor MuJoCo; the controller nothing of the simulation loop and its tick
-  stages.
+- (d) The growth core imports nothing of the world, the pictures, the trial (``swarm_mj.sim``:
+  its loop, stages and shape metrics), the controller, nor MuJoCo; the controller nothing of
+  the trial, the world, the pictures, nor MuJoCo; the config none of the MuJoCo builders.
 """
 
 from __future__ import annotations
@@ -145,10 +145,11 @@ def test_loading_an_experiment_imports_no_mujoco():
 
 #: (package, what its modules must not import): a name and everything under it.
 BOUNDARIES = {
-    "swarm_mj.growth": ("swarm_mj.world", "swarm_mj.observe", "swarm_mj.simulation",
-                        "swarm_mj.shape", "mujoco"),
-    "swarm_mj.controller": ("swarm_mj.simulation", "swarm_mj.tick_kernels",
-                            "swarm_mj.tick_edges"),
+    "swarm_mj.growth": ("swarm_mj.world", "swarm_mj.observe", "swarm_mj.sim",
+                        "swarm_mj.controller", "mujoco"),
+    "swarm_mj.controller": ("swarm_mj.sim", "swarm_mj.world", "swarm_mj.observe", "mujoco"),
+    "swarm_mj.config": ("swarm_mj.world.world", "swarm_mj.world.objects",
+                        "swarm_mj.world.robot", "mujoco"),
 }
 
 
