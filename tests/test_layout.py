@@ -168,3 +168,29 @@ def test_growth_and_controller_keep_to_their_side():
     for line in crossings:
         print(line)
     assert not crossings, "; ".join(crossings)
+
+
+#: The one module of compiled code not named ``*kernels``: the portable math ufuncs that
+#: every stage calls (``swarm_mj/fpmath.py``).
+COMPILED_ELSEWHERE = {"swarm_mj.fpmath"}
+
+
+def _compiles(path: Path) -> bool:
+    """The module defines a numba-compiled function (``@numba.njit``, ``@numba.vectorize``,
+    ``@njit``, ...)."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.FunctionDef):
+            for dec in node.decorator_list:
+                text = ast.unparse(dec)
+                if any(w in text for w in ("njit", "numba.jit", "vectorize", "guvectorize")):
+                    return True
+    return False
+
+
+def test_compiled_code_lives_in_kernels_modules():
+    """One naming rule for compiled code: a module with numba-compiled functions is named
+    ``kernels.py`` or ``<topic>_kernels.py``."""
+    misplaced = [name for name, path in module_files().items()
+                 if _compiles(path) and not path.stem.endswith("kernels")
+                 and name not in COMPILED_ELSEWHERE]
+    assert misplaced == []

@@ -104,7 +104,7 @@ def configured_structures(manifest: dict) -> dict[int, tuple[str, int]]:
     and genome (the way for stores whose trials did not record them)."""
     from swarm_mj.campaign.spec import EXPERIMENT_KEY
     from swarm_mj.config import load_experiment
-    from swarm_mj.feasibility import experiment_genome
+    from swarm_mj.config.feasibility import experiment_genome
     from swarm_mj.growth.phenotype import target_structure
 
     out = {}

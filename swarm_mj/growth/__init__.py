@@ -17,7 +17,7 @@ Beside them: :mod:`.expr_nodes` (the expression nodes and their two evaluators, 
 applying its rules), :mod:`.agents` (the protocol's message kinds and per-agent records),
 :mod:`.handlers` (what one agent does in a step), :mod:`.checks` (the engine's read-only
 queries), :mod:`.repair` (self-repair), :mod:`.retriangulate`, :mod:`.delaunay_kernels`
-and :mod:`.pairwise_sum` (the flip-repaired Delaunay graph, compiled). Submodules import
+and :mod:`.pairwise_sum_kernels` (the flip-repaired Delaunay graph, compiled). Submodules import
 each other, never this package.
 """
 

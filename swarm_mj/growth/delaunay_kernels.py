@@ -7,7 +7,7 @@ slots, the same failures in the same order of precedence. Every orientation and 
 determinant is the numpy path's expression, term for term (no fused multiply-add: numba
 without ``fastmath``), so every sign and every margin test is the same for every input.
 The two sums of the last checks (the hull's turns, the triangles' areas) are numpy's
-pairwise summation, replayed (:func:`~swarm_mj.growth.pairwise_sum.pairwise_sum`). The
+pairwise summation, replayed (:func:`~swarm_mj.growth.pairwise_sum_kernels.pairwise_sum`). The
 one other operation is ``atan2`` of each hull turn, the C library's, as
 :func:`swarm_mj.fpmath.arctan2` computes it on the numpy path; the turns of a closed
 polygon add up to a multiple of 2 pi within ~1e-13, and the test asks whether that
@@ -30,7 +30,7 @@ import math
 import numba
 import numpy as np
 
-from swarm_mj.growth.pairwise_sum import pairwise_sum
+from swarm_mj.growth.pairwise_sum_kernels import pairwise_sum
 
 #: :func:`repair`'s return codes, and what :class:`DelaunayCache` calls them.
 OK = 0

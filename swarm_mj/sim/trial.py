@@ -20,10 +20,10 @@ import swarm_mj.sim.build as build
 import swarm_mj.sim.frames as frames
 import swarm_mj.sim.metrics as metrics
 from swarm_mj.config import ExperimentConfig
+from swarm_mj.config.feasibility import experiment_genome
 from swarm_mj.controller import FlockController
 from swarm_mj.controller.local_stop import LocalStop
 from swarm_mj.controller.spring_pairs import ConnectionMemory
-from swarm_mj.feasibility import experiment_genome
 from swarm_mj.growth import Medium, target_structure
 from swarm_mj.seeding import trial_rngs
 from swarm_mj.sim.camera import Camera, Tracker

@@ -1,6 +1,6 @@
 """The PsiSwarm-like robot's numbers: dimensions, IR sensors, speed, mass, actuator
 gains and collision bits. Plain Python and numpy, no MuJoCo: the config's checks
-(:mod:`swarm_mj.feasibility`) read them, and so does the MuJoCo builder
+(:mod:`swarm_mj.config.feasibility`) read them, and so does the MuJoCo builder
 (:mod:`swarm_mj.world.robot`).
 
 Body frame: origin on the floor under the disc centre, +x forward, z up.

@@ -9,7 +9,7 @@ import pytest
 import swarm_mj.growth.neighbourhood as nb
 from swarm_mj.growth.delaunay_kernels import pruned_graph
 from swarm_mj.growth.neighbourhood import Graph, pruned_delaunay
-from swarm_mj.growth.pairwise_sum import pairwise_sum
+from swarm_mj.growth.pairwise_sum_kernels import pairwise_sum
 from swarm_mj.growth.retriangulate import DelaunayCache
 
 

@@ -22,7 +22,7 @@ metres, times in seconds, angles in radians.
     [stop]        max_time, speed_threshold, hold_time
 
 See ``docs/experiments.md`` for every key with its meaning and default; the keys, their
-types, defaults and ranges are :data:`swarm_mj.config_schema.SCHEMA`.
+types, defaults and ranges are :data:`swarm_mj.config.schema.SCHEMA`.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from swarm_mj.config_schema import REQUIRED, SCHEMA, Key
+from swarm_mj.config.schema import REQUIRED, SCHEMA, Key
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
 
 
@@ -259,7 +259,7 @@ def load_experiment(
     values_source: str = "--set",
 ) -> ExperimentConfig:
     """Read, override and validate an experiment TOML file, and refuse configurations that
-    cannot work (:mod:`swarm_mj.feasibility`).
+    cannot work (:mod:`swarm_mj.config.feasibility`).
 
     ``values`` (dotted key -> value, e.g. a sweep's grid point) are set first, then the
     ``key=value`` strings of ``overrides``; ``values_source`` names them in an error."""
@@ -270,7 +270,7 @@ def load_experiment(
         set_dotted(data, key.split("."), copy.deepcopy(value), values_source)
     data = apply_overrides(data, list(overrides))
     cfg = validate(data, source)
-    from swarm_mj.feasibility import check_feasible
+    from swarm_mj.config.feasibility import check_feasible
 
     check_feasible(cfg)
     return cfg
