@@ -109,7 +109,10 @@ CASES = [
      "unfold_straighten, k_bend, "
      "spring_range, "
      "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
-     "recruit_order, recruit_no_cross, branch_side", 2),
+     "recruit_order, recruit_no_cross", 2),
+    ("removed-key", exp(extra='branch_side = "alternate"\n'), RUN,
+     E + "motion.branch_side: found a key that was removed (measured no better: "
+     "docs/settling.md), expected none of it", 2),
     ("loss-out-of-range", exp("cutoff = 0.432", "cutoff = 0.432\nloss = 1.5"), RUN,
      E + "medium.loss: found 1.5, expected a number in [0.0, 0.99]", 2),
     ("kill-from-choice", exp(extra='[faults]\nkill_from = "everyone"\n'), RUN,
@@ -181,7 +184,7 @@ CASES = [
      "unfold_straighten, k_bend, "
      "spring_range, "
      "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
-     "recruit_order, recruit_no_cross, branch_side "
+     "recruit_order, recruit_no_cross "
      "(did you mean 'k_att'?)", 2),
     ("straighten-without-unfold", exp(), RUN + ["--set", "motion.unfold_straighten=150"],
      E + "motion.unfold_straighten: found 150 with motion.unfold = false and motion.k_bend = "
@@ -207,6 +210,10 @@ CASES = [
     ("sweep-misspelt-key", sweep('seeds = "0-1"', 'seedz = "0-1"'), SWEEP,
      S + "sweep.seedz: found an unknown key, expected one of name, description, base, seeds, "
      "grid, zip, zip_labels, set (did you mean 'seeds'?)", 2),
+    ("sweep-removed-key", sweep('"medium.loss" = [0.0, 0.2]',
+                                '"motion.branch_side" = ["away", "alternate"]'), SWEEP,
+     S + "sweep.grid: found the key 'motion.branch_side', which was removed (measured no "
+     "better: docs/settling.md), expected none of it", 2),
     ("sweep-no-base", sweep('base = "exp.toml"', ""), SWEEP,
      S + "sweep.base: found nothing, expected an experiment file (or a list of them)", 2),
     ("sweep-missing-base", sweep('"exp.toml"', '"nope.toml"'), SWEEP,

@@ -104,3 +104,24 @@ def test_every_key_is_documented():
         assert f"### [{section}]" in doc
         for key in keys:
             assert f"| `{key}` |" in doc, f"{section}.{key} is not in docs/experiments.md"
+
+
+def test_a_removed_key_or_value_is_refused_saying_so():
+    from swarm_mj.config import SCHEMA
+    from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES
+
+    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
+    for dotted, why in REMOVED.items():
+        section, key = dotted.split(".")
+        assert key not in SCHEMA[section] and f"| `{key}` |" not in doc
+        assert _error({**BASE, section: {key: 1}}) == (
+            f"exp.toml: {dotted}: found a key that was removed ({why}), expected none of it")
+        with pytest.raises(UserError, match=f"^x.toml: {dotted}: found a key that was removed"):
+            validate(apply_overrides(BASE, [f"{dotted}=1"]), "x.toml")
+    for (dotted, value), why in REMOVED_CHOICES.items():
+        section, key = dotted.split(".")
+        choices = SCHEMA[section][key].choices
+        assert value not in choices
+        assert _error({**BASE, section: {key: value}}) == (
+            f"exp.toml: {dotted}: found {value!r}, expected one of {', '.join(choices)} "
+            f"({value!r} was removed, {why})")

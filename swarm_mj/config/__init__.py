@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from swarm_mj.config.schema import REQUIRED, SCHEMA, Key
+from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
 
 
@@ -108,7 +108,9 @@ def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
         if not isinstance(value, str):
             raise UserError(source, key, _type_name(value), "a string")
         if spec.choices and value not in spec.choices:
-            raise UserError(source, key, repr(value), "one of " + ", ".join(spec.choices))
+            why = REMOVED_CHOICES.get((key, value))
+            gone = f" ({value!r} was removed, {why})" if why else ""
+            raise UserError(source, key, repr(value), "one of " + ", ".join(spec.choices) + gone)
         return value
     if kind == "pair":
         if not isinstance(value, (list, tuple)) or len(value) not in (0, 2):
@@ -161,6 +163,13 @@ def _check_obstacle(source: str, key: str, obstacle: Any) -> dict:
     return out
 
 
+def check_not_removed(source: str, dotted: str) -> None:
+    """Refuse a key that was removed (:data:`~swarm_mj.config.schema.REMOVED`), saying why."""
+    why = REMOVED.get(dotted)
+    if why is not None:
+        raise UserError(source, dotted, f"a key that was removed ({why})", "none of it")
+
+
 def validate(data: dict, source: str) -> ExperimentConfig:
     """Validate a nested dict (as read from TOML) against :data:`SCHEMA`."""
     raw: dict[str, dict[str, Any]] = {}
@@ -174,6 +183,7 @@ def validate(data: dict, source: str) -> ExperimentConfig:
         given = data.get(section, {})
         for key in given:
             if key not in keys:
+                check_not_removed(source, f"{section}.{key}")
                 raise UserError(source, f"{section}.{key}", "an unknown key",
                                 "one of " + ", ".join(keys) + did_you_mean(key, keys))
         out = {}

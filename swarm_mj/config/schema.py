@@ -24,6 +24,14 @@ class Key:
 
 REQUIRED = object()
 
+#: Keys that were removed, dotted -> why: a file that sets one is told so, not "unknown key".
+REMOVED: dict[str, str] = {
+    "motion.branch_side": "measured no better: docs/settling.md",
+}
+
+#: Values of a ``choices`` key that were removed, (dotted key, value) -> why.
+REMOVED_CHOICES: dict[tuple[str, str], str] = {}
+
 SCHEMA: dict[str, dict[str, Key]] = {
     "experiment": {
         "name": Key("str", "", doc="experiment name (defaults to the file name)"),
@@ -162,11 +170,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False,
             doc="a recruiter does not ask a neighbour whose link would cross a link of "
                 "one of its connections",
-        ),
-        "branch_side": Key(
-            "str", "away", choices=("away", "alternate"),
-            doc="recruit_order = outward: a branch (a leg's root) grows away from the structure "
-                "it sees, or square to its chain on alternate sides (by its gradient's parity)",
         ),
     },
     "faults": {

@@ -58,7 +58,7 @@ from swarm_mj.growth.ports import (
     STATE_NAMES,
     gradient_name,
 )
-from swarm_mj.growth.recruit_order import BRANCH_SIDES, RECRUIT_ORDERS
+from swarm_mj.growth.recruit_order import RECRUIT_ORDERS
 from swarm_mj.growth.repair import Repair
 
 
@@ -91,11 +91,6 @@ class Growth(GrowthChecks, AgentHandlers):
             link of one of its connections (robots announce where their link partners are
             to their connections; needs ``positions`` in :meth:`step`,
             :func:`~swarm_mj.growth.recruit_order.without_crossings`). Off by default.
-        branch_side: with ``"outward"``, where a branch (a recruiting port with no parent on
-            it, e.g. a leg's root on the body) grows: ``"away"`` from the robots of the
-            structure it sees (the default), or ``"alternate"``: square to its chain, on
-            the side its gradient's parity picks
-            (:func:`~swarm_mj.growth.recruit_order.branch_direction`).
 
     ``silent`` (N,) bool marks agents that neither send nor receive (dead robots, dead
     radios; set with :meth:`silence`): they take no part in any step.
@@ -106,7 +101,7 @@ class Growth(GrowthChecks, AgentHandlers):
                  timeout: int | None = None, refuse_memory: int | None = None,
                  repair_timeout: int = 0, recruit_order: str = "id",
                  recruit_cone: float = np.pi, recruit_patience: int = 0,
-                 recruit_no_cross: bool = False, branch_side: str = "away"):
+                 recruit_no_cross: bool = False):
         n = int(n_agents)
         if recruit_order not in RECRUIT_ORDERS:
             raise ValueError(
@@ -115,9 +110,6 @@ class Growth(GrowthChecks, AgentHandlers):
         self.recruit_cone = float(recruit_cone)
         self.recruit_patience = int(recruit_patience)
         self.recruit_no_cross = bool(recruit_no_cross)
-        if branch_side not in BRANCH_SIDES:
-            raise ValueError(f"branch_side must be one of {BRANCH_SIDES}, got {branch_side!r}")
-        self.branch_side = branch_side
         self._cone_wait = np.zeros(n, dtype=np.int32)  # steps each agent found its cone empty
         self._positions: np.ndarray | None = None
         if n < 1:

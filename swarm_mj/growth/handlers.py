@@ -32,7 +32,6 @@ from swarm_mj.growth.agents import (
 from swarm_mj.growth.medium import Message
 from swarm_mj.growth.ports import BUSY, OPEN
 from swarm_mj.growth.recruit_order import (
-    branch_direction,
     clearance_order,
     growth_direction,
     outward_order,
@@ -176,12 +175,6 @@ class AgentHandlers:
                 par = [q for q, port, _ in me.in_links if port == p]
                 at = np.flatnonzero(nbrs == par[0]) if par else ()
                 back = rel[at[0]] if len(at) else None
-                if back is None and self.branch_side == "alternate" and me.in_links:
-                    q, qport, _ = me.in_links[0]  # its parent on another port
-                    at = np.flatnonzero(nbrs == q)
-                    if len(at):
-                        u = branch_direction(rel[at[0]], int(self.grad[i, qport]))
-                        back = None if u is None else -u
                 order = outward_order(rel, self._in_struct[nbrs], nbrs, back)
                 if (self.recruit_cone < np.pi
                         and self._cone_wait[i] < self.recruit_patience):

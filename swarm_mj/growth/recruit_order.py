@@ -14,8 +14,6 @@ from swarm_mj.growth.geometry import segments_cross
 
 #: ``id``: round-robin in id order (the paper's); ``clearance`` and ``outward``: by position.
 RECRUIT_ORDERS = ("id", "clearance", "outward")
-#: where a branch grows with ``outward`` (``[motion] branch_side``).
-BRANCH_SIDES = ("away", "alternate")
 
 
 def clearance_order(rel: np.ndarray, in_structure: np.ndarray, ids: np.ndarray) -> np.ndarray:
@@ -131,26 +129,3 @@ def crosses_links(rel: np.ndarray, seg_a: np.ndarray, seg_b: np.ndarray) -> np.n
     # the candidate's segment O -> p against each link a -> b: (K, M)
     origin = np.zeros((1, 1, 2))
     return segments_cross(origin, p[:, None, :], a[None, :, :], b[None, :, :]).any(axis=1)
-
-
-def branch_direction(parent: np.ndarray, grad: int) -> np.ndarray | None:
-    """(2,) unit growth direction of a branch root (``branch_side = "alternate"``), or None.
-
-    Args:
-        parent: (2,) m, the root's parent on its chain (another port), relative to it.
-        grad: the root's gradient on that chain (its position along it, 0-based).
-
-    Returns:
-        The chain's direction (parent to root) turned 90 degrees to the left when
-        ``(grad // 2)`` is even, to the right when it is odd: roots at every other
-        position of a chain (1, 3, 5, ...: the creature's legs) branch on alternate sides,
-        so that neighbouring branches do not push each other, and the chain, into a curve.
-        None if the parent sits on the root.
-    """
-    v = -np.asarray(parent, dtype=float)
-    norm = np.hypot(*v)
-    if norm < 1e-9:
-        return None
-    v = v / norm
-    left = np.array([-v[1], v[0]])
-    return left if (int(grad) // 2) % 2 == 0 else -left

@@ -46,8 +46,7 @@ def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
                   recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
                   else np.pi,
                   recruit_patience=int(round(mo.recruit_patience / w.control_period)),
-                  recruit_no_cross=mo.recruit_no_cross,
-                  branch_side=mo.branch_side)
+                  recruit_no_cross=mo.recruit_no_cross)
 
 
 def motion_params(cfg: ExperimentConfig, world) -> MotionParams:

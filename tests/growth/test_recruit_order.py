@@ -171,26 +171,16 @@ def test_no_cross_skips_the_robot_behind_a_link_of_the_structure():
     assert no_cross(np.array([0, 3, 5, 6]), order).tolist() == [5, 6, 0]
 
 
-def test_branch_direction_alternates_sides_along_the_chain():
-    from swarm_mj.growth.recruit_order import branch_direction
-
-    parent = np.array([-0.12, 0.0])  # the chain runs along +x through the root
-    sides = [branch_direction(parent, g) for g in (1, 3, 5, 7)]
-    assert np.allclose(sides, [[0, 1], [0, -1], [0, 1], [0, -1]])
-    assert branch_direction(np.zeros(2), 1) is None
-
-
-def test_alternate_branch_side_picks_the_leg_robot_on_its_side():
+def test_a_leg_root_grows_away_from_the_body_ties_in_id_order():
     # a creature's body 0 -> 1 along +x; robot 1 (x_g = 1) roots a leg. Free robots 2
     # (left, +y) and 3 (right, -y) at the same distance; 4 far ahead on the body's line
     genome = load_genome("creature", {"xN": 3, "yN": 2})
     pos = np.array([[0.0, 0.0], [0.12, 0.0], [0.12, 0.15], [0.12, -0.15], [0.40, 0.0]])
 
-    def leg_of(side, flip):
+    def leg_of(flip):
         p = pos.copy()
         p[:, 1] *= flip
-        gr = Growth(genome, len(p), Medium(np.random.default_rng(0)),
-                    recruit_order="outward", branch_side=side)
+        gr = Growth(genome, len(p), Medium(np.random.default_rng(0)), recruit_order="outward")
         graph = complete_graph(len(p))
         for _ in range(200):
             gr.step(graph, positions=p)
@@ -199,14 +189,8 @@ def test_alternate_branch_side_picks_the_leg_robot_on_its_side():
         legs = gr.links()[gr.links()[:, 2] == 1]
         return legs[:, :2].tolist()
 
-    # x_g = 1: (1 // 2) even -> the left of the body's direction: robot 2, or robot 3
-    # once the picture is mirrored
-    assert leg_of("alternate", 1) == [[1, 2]]
-    assert leg_of("alternate", -1) == [[1, 3]]
-    # "away" (the default) sees the two as equally far from the body: the lower id
-    assert leg_of("away", 1) == leg_of("away", -1) == [[1, 2]]
-    with pytest.raises(ValueError, match="branch_side"):
-        Growth(genome, 4, Medium(np.random.default_rng(0)), branch_side="left")
+    # away from the body: 2 and 3 are equally far from it, so the lower id, mirrored or not
+    assert leg_of(1) == leg_of(-1) == [[1, 2]]
 
 
 def test_no_cross_lets_a_recruiter_ask_the_end_of_a_link():
