@@ -108,10 +108,13 @@ CASES = [
      "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
      "unfold_straighten, k_bend, "
      "spring_range, "
-     "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
+     "connection_memory, contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross", 2),
     ("removed-key", exp(extra='branch_side = "alternate"\n'), RUN,
      E + "motion.branch_side: found a key that was removed (measured no better: "
+     "docs/settling.md), expected none of it", 2),
+    ("set-removed-key", exp(), RUN + ["--set", "motion.recruit_cone=30"],
+     E + "motion.recruit_cone: found a key that was removed (measured no better: "
      "docs/settling.md), expected none of it", 2),
     ("loss-out-of-range", exp("cutoff = 0.432", "cutoff = 0.432\nloss = 1.5"), RUN,
      E + "medium.loss: found 1.5, expected a number in [0.0, 0.99]", 2),
@@ -183,7 +186,7 @@ CASES = [
      "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
      "unfold_straighten, k_bend, "
      "spring_range, "
-     "connection_memory, recruit_cone, recruit_patience, contact_stop, contact_stop_drift, home, "
+     "connection_memory, contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross "
      "(did you mean 'k_att'?)", 2),
     ("straighten-without-unfold", exp(), RUN + ["--set", "motion.unfold_straighten=150"],

@@ -27,6 +27,8 @@ REQUIRED = object()
 #: Keys that were removed, dotted -> why: a file that sets one is told so, not "unknown key".
 REMOVED: dict[str, str] = {
     "motion.branch_side": "measured no better: docs/settling.md",
+    "motion.recruit_cone": "measured no better: docs/settling.md",
+    "motion.recruit_patience": "measured no better: docs/settling.md",
 }
 
 #: Values of a ``choices`` key that were removed, (dotted key, value) -> why.
@@ -136,15 +138,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "connection_memory": Key(
             "float", 0.0, low=0.0,
             doc="springs also act over pairs connected within this many s, while closer than D",
-        ),
-        "recruit_cone": Key(
-            "float", 180.0, low=1.0, high=180.0,
-            doc="recruit_order = outward: ask only neighbours within this half-angle of the "
-                "growth direction, degrees (180 = no cone)",
-        ),
-        "recruit_patience": Key(
-            "float", 3.0, low=0.0,
-            doc="recruit_cone: after this long with nobody in the cone, ask anyone, s",
         ),
         "contact_stop": Key(
             "float", 0.0, low=0.0, high=0.05,

@@ -84,9 +84,6 @@ class Growth(GrowthChecks, AgentHandlers):
             :meth:`step`, see :func:`~swarm_mj.growth.recruit_order.clearance_order`), or
             ``"outward"`` (the neighbour furthest out along the recruiter's growth direction
             first, :func:`~swarm_mj.growth.recruit_order.outward_order`).
-        recruit_cone: with ``"outward"``, a recruiter asks only neighbours within this
-            half-angle (rad) of its growth direction, until it has found none there for
-            ``recruit_patience`` steps in a row; then any. ``pi`` = no cone.
         recruit_no_cross: a recruiter does not ask a neighbour whose link would cross a
             link of one of its connections (robots announce where their link partners are
             to their connections; needs ``positions`` in :meth:`step`,
@@ -100,17 +97,13 @@ class Growth(GrowthChecks, AgentHandlers):
                  vectorised: bool = True, retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
                  repair_timeout: int = 0, recruit_order: str = "id",
-                 recruit_cone: float = np.pi, recruit_patience: int = 0,
                  recruit_no_cross: bool = False):
         n = int(n_agents)
         if recruit_order not in RECRUIT_ORDERS:
             raise ValueError(
                 f"recruit_order must be one of {RECRUIT_ORDERS}, got {recruit_order!r}")
         self.recruit_order = recruit_order
-        self.recruit_cone = float(recruit_cone)
-        self.recruit_patience = int(recruit_patience)
         self.recruit_no_cross = bool(recruit_no_cross)
-        self._cone_wait = np.zeros(n, dtype=np.int32)  # steps each agent found its cone empty
         self._positions: np.ndarray | None = None
         if n < 1:
             raise ValueError(f"n_agents must be >= 1, got {n_agents}")
@@ -245,9 +238,6 @@ class Growth(GrowthChecks, AgentHandlers):
         agents = tuple((i, rec.as_tuple()) for i, rec in sorted(self._agents.items()))
         state = (self.step_count, agents, self.medium.state_tuple(),
                  self.medium.messages_sent, self.medium.messages_dropped)
-        if self.recruit_cone < np.pi:  # the cone's waits (absent otherwise: hashes kept)
-            state += (tuple(np.flatnonzero(self._cone_wait).tolist()),
-                      tuple(self._cone_wait[self._cone_wait > 0].tolist()))
         if self.repair is not None or self.silent.any():  # faults on: their state too
             rep = None if self.repair is None else self.repair.state_tuple()
             state += (tuple(np.flatnonzero(self.silent).tolist()), rep)

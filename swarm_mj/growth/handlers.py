@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj import fpmath
 from swarm_mj.growth.agents import (
     ABORT,
     ACCEPT,
@@ -33,7 +32,6 @@ from swarm_mj.growth.medium import Message
 from swarm_mj.growth.ports import BUSY, OPEN
 from swarm_mj.growth.recruit_order import (
     clearance_order,
-    growth_direction,
     outward_order,
     without_crossings,
 )
@@ -160,7 +158,6 @@ class AgentHandlers:
         order, or (``recruit_order = "clearance"``) the free-most one first."""
         n_ports = len(v.out_state)
         ranked = rel = None
-        coned = False  # an eligible neighbour was left out by the cone
         if self.recruit_order != "id" and len(nbrs):
             pos = self._positions
             rel = pos[nbrs] - pos[i]
@@ -176,15 +173,6 @@ class AgentHandlers:
                 at = np.flatnonzero(nbrs == par[0]) if par else ()
                 back = rel[at[0]] if len(at) else None
                 order = outward_order(rel, self._in_struct[nbrs], nbrs, back)
-                if (self.recruit_cone < np.pi
-                        and self._cone_wait[i] < self.recruit_patience):
-                    u = growth_direction(rel, self._in_struct[nbrs], back)
-                    if u is not None:
-                        r = rel[np.searchsorted(nbrs, order)]
-                        inside = fpmath.matvec(r, u) >= fpmath.cos(self.recruit_cone) * np.hypot(
-                            r[:, 0], r[:, 1])
-                        coned = coned or not inside.all()
-                        order = order[inside]
             elif ranked is not None:
                 order = ranked
             else:
@@ -204,11 +192,8 @@ class AgentHandlers:
                 me.pending = Pending(RECRUITER, cand, p, rid, now, now)
                 me.rr_last[p] = cand
                 me.port_rr = (p + 1) % n_ports
-                self._cone_wait[i] = 0
                 self._send(now, REQUEST, i, cand, p, rid, v.grad[p])
                 return
-        if coned:
-            self._cone_wait[i] += 1
         # forget refusals that have expired (bounded memory)
         if me.refused_until:
             me.refused_until = {k: t for k, t in me.refused_until.items() if t > now}

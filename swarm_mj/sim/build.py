@@ -43,9 +43,6 @@ def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
     repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
     return Growth(genome, w.n_robots, medium, seed_agent=seed_robot,
                   repair_timeout=repair_steps, recruit_order=mo.recruit_order,
-                  recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
-                  else np.pi,
-                  recruit_patience=int(round(mo.recruit_patience / w.control_period)),
                   recruit_no_cross=mo.recruit_no_cross)
 
 

@@ -97,32 +97,6 @@ def test_a_chain_grows_straight_on_by_outward_order_and_sideways_by_clearance():
     assert _grow("id", pos, xn=3)[:, :2].tolist() == [[0, 1], [1, 2]]
 
 
-def _second_link_step(cone, patience):
-    genome = load_genome("chain", {"xN": 3})
-    pos = np.array([[0.0, 0.0], [0.2, 0.0], [0.2, 0.3]])  # 2 stands beside the tip 1
-    gr = Growth(genome, 3, Medium(np.random.default_rng(0)), recruit_order="outward",
-                recruit_cone=cone, recruit_patience=patience)
-    graph = complete_graph(3)
-    first = None
-    for k in range(200):
-        gr.step(graph, positions=pos)
-        links = gr.links()
-        if len(links) == 1 and first is None:
-            first = k
-        if len(links) == 2:
-            assert links[:, :2].tolist() == [[0, 1], [1, 2]]
-            return k - first
-    raise AssertionError("the chain did not complete")
-
-
-def test_a_tip_waits_for_a_robot_in_its_cone_then_asks_anyone():
-    quick = _second_link_step(np.pi, 0)  # no cone: asks the robot beside at once
-    assert _second_link_step(np.radians(30), 0) == quick  # no patience: no wait
-    waited = _second_link_step(np.radians(30), 20)
-    assert waited >= quick + 20  # 20 steps with nobody in the cone, then anyone
-    assert _second_link_step(np.radians(100), 20) == quick  # 2 lies inside a 100 deg cone
-
-
 def test_crosses_links_finds_proper_crossings_only():
     from swarm_mj.growth.recruit_order import crosses_links
 
