@@ -116,6 +116,9 @@ CASES = [
     ("set-removed-key", exp(), RUN + ["--set", "motion.recruit_cone=30"],
      E + "motion.recruit_cone: found a key that was removed (measured no better: "
      "docs/settling.md), expected none of it", 2),
+    ("removed-choice", exp(extra='home = "body"\n'), RUN,
+     E + "motion.home: found 'body', expected one of flock, structure, recruiters ('body' was "
+     "removed, measured worse: docs/settling.md)", 2),
     ("loss-out-of-range", exp("cutoff = 0.432", "cutoff = 0.432\nloss = 1.5"), RUN,
      E + "medium.loss: found 1.5, expected a number in [0.0, 0.99]", 2),
     ("kill-from-choice", exp(extra='[faults]\nkill_from = "everyone"\n'), RUN,

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from swarm_mj.config import load_experiment
-from swarm_mj.growth.ports import CLOSED, OPEN
 from swarm_mj.sim import Trial
 
 
@@ -45,20 +44,3 @@ def test_searching_robots_head_for_the_structure_with_home_structure():
     tr.controller.step = spy
     tr.tick()
     assert seen["centre"] == pytest.approx(tr.world.poses[0, :2], abs=0.05)
-
-
-def test_home_body_is_the_body_tip_then_the_recruiters():
-    tr = trial("body")
-    g = tr.growth
-    poses = tr.world.poses
-    n = tr.n
-    inside = np.zeros(n, bool)
-    inside[[0, 4, 7]] = True
-    callers = np.zeros(n, bool)
-    callers[[4, 7]] = True
-    g.out_state[:, :] = CLOSED
-    g.out_state[7, 0] = OPEN  # robot 7: an open body port (X_out); robot 4: a leg's (Y_out)
-    g.out_state[4, 1] = OPEN
-    assert tr.camera.centre(poses, inside, callers) == pytest.approx(poses[7, :2])
-    g.out_state[7, 0] = CLOSED  # the body is complete: the leg's recruiter
-    assert tr.camera.centre(poses, inside, callers) == pytest.approx(poses[[4, 7], :2].mean(0))

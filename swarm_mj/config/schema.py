@@ -32,7 +32,9 @@ REMOVED: dict[str, str] = {
 }
 
 #: Values of a ``choices`` key that were removed, (dotted key, value) -> why.
-REMOVED_CHOICES: dict[tuple[str, str], str] = {}
+REMOVED_CHOICES: dict[tuple[str, str], str] = {
+    ("motion.home", "body"): "measured worse: docs/settling.md",
+}
 
 SCHEMA: dict[str, dict[str, Key]] = {
     "experiment": {
@@ -148,10 +150,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
             doc="contact_stop also holds back the drifts (call drift, ...); false = springs only",
         ),
         "home": Key(
-            "str", "flock", choices=("flock", "structure", "recruiters", "body"),
-            doc="where searching robots head: the flock's centre, the structure's, the "
-                "recruiting robots' (the structure's once none recruits), or those recruiting "
-                "on the first port type (the body's tip; else the recruiters')",
+            "str", "flock", choices=("flock", "structure", "recruiters"),
+            doc="where searching robots head: the flock's centre, the structure's, or the "
+                "recruiting robots' (the structure's once none recruits)",
         ),
         "recruit_order": Key(
             "str", "id", choices=("id", "clearance", "outward"),

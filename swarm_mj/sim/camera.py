@@ -10,14 +10,13 @@ told each the positions of its neighbours. One unit does both here:
   ``yaw_sigma`` rad, taken at ``rate`` Hz (0 = every control tick) and held in between.
   Draws come from the trial's ``"noise"`` stream.
 * :class:`Camera`: the tracker, and the centre searching robots head for
-  (``motion.home``): the flock's, the structure's, the recruiters' or the body tip's.
+  (``motion.home``): the flock's, the structure's or the recruiters'.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj.growth import OPEN
 from swarm_mj.sim.kernels import mean_xy
 
 
@@ -59,14 +58,13 @@ class Camera:
 
     Args:
         tracker: the :class:`Tracker` of ``[tracking]``.
-        home: ``motion.home``: ``"flock"``, ``"structure"``, ``"recruiters"`` or ``"body"``.
+        home: ``motion.home``: ``"flock"``, ``"structure"`` or ``"recruiters"``.
         faults: the trial's :class:`~swarm_mj.sim.faults.Faults` (dead robots are not
             counted; with ``remove_dead``, not in the flock either).
-        growth: the trial's :class:`~swarm_mj.growth.Growth` (output port states).
     """
 
-    def __init__(self, tracker: Tracker, home: str, faults, growth):
-        self.tracker, self.home, self.faults, self.growth = tracker, home, faults, growth
+    def __init__(self, tracker: Tracker, home: str, faults):
+        self.tracker, self.home, self.faults = tracker, home, faults
 
     def seen(self, t: float, poses: np.ndarray) -> np.ndarray:
         """(N, 3) the poses ``poses`` (true, m and rad) as the camera saw them at ``t`` s."""
@@ -76,19 +74,11 @@ class Camera:
         """(2,) the centre the camera reports: mean of the robots in the arena; with
         ``motion.home = "structure"``, of the living robots in the structure (``inside``
         (N,) bool); with ``"recruiters"``, of the recruiting ones (``callers`` (N,) bool:
-        in the structure with an open output port), else of the structure; with ``"body"``,
-        of those recruiting on the first port type (a creature's body tip), else as
-        ``"recruiters"``."""
+        in the structure with an open output port), else of the structure."""
         f = self.faults
         home = self.home
         if home == "recruiters" and callers.any():
             return poses[callers, :2].mean(axis=0)
-        if home == "body":  # the robots recruiting on the first port type (the body's tip)
-            tips = callers & (self.growth.out_state[:, 0] == OPEN)
-            if tips.any():
-                return poses[tips, :2].mean(axis=0)
-            if callers.any():
-                return poses[callers, :2].mean(axis=0)
         if home != "flock":
             alive = inside & ~f.dead
             return poses[alive, :2].mean(axis=0) if alive.any() else poses[:, :2].mean(axis=0)

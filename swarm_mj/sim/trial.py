@@ -51,7 +51,7 @@ class Trial:
         self.faults = Faults(cfg.faults, self.n, SEED_ROBOT, w.control_period, rngs["faults"])
         self.sensor_noise = SensorNoise(cfg.noise, rngs["noise"])
         self.camera = Camera(Tracker(cfg.tracking, w.control_period, rngs["noise"]), mo.home,
-                             self.faults, self.growth)
+                             self.faults)
         self.params = build.motion_params(cfg, self.world)
         self.controller = FlockController(self.params, self.n)
         hold = int(round(mo.connection_memory / w.control_period))
