@@ -108,7 +108,7 @@ CASES = [
      "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
      "unfold_straighten, k_bend, "
      "spring_range, "
-     "connection_memory, contact_stop, contact_stop_drift, home, "
+     "contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross", 2),
     ("removed-key", exp(extra='branch_side = "alternate"\n'), RUN,
      E + "motion.branch_side: found a key that was removed (measured no better: "
@@ -189,7 +189,7 @@ CASES = [
      "structure_ignores_free, structure_repulsion_only, structure_L_rep, unfold, "
      "unfold_straighten, k_bend, "
      "spring_range, "
-     "connection_memory, contact_stop, contact_stop_drift, home, "
+     "contact_stop, contact_stop_drift, home, "
      "recruit_order, recruit_no_cross "
      "(did you mean 'k_att'?)", 2),
     ("straighten-without-unfold", exp(), RUN + ["--set", "motion.unfold_straighten=150"],

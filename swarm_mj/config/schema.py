@@ -27,6 +27,7 @@ REQUIRED = object()
 #: Keys that were removed, dotted -> why: a file that sets one is told so, not "unknown key".
 REMOVED: dict[str, str] = {
     "motion.branch_side": "measured no better: docs/settling.md",
+    "motion.connection_memory": "measured worse: docs/settling.md",
     "motion.recruit_cone": "measured no better: docs/settling.md",
     "motion.recruit_patience": "measured no better: docs/settling.md",
 }
@@ -136,10 +137,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "spring_range": Key(
             "bool", False,
             doc="springs act between every pair closer than D, not only over connections",
-        ),
-        "connection_memory": Key(
-            "float", 0.0, low=0.0,
-            doc="springs also act over pairs connected within this many s, while closer than D",
         ),
         "contact_stop": Key(
             "float", 0.0, low=0.0, high=0.05,

@@ -106,7 +106,7 @@ def stages(trial) -> list:
     return [Sense(trial.world, trial.camera, trial.sensor_noise),
             Neighbourhood(cfg.medium.cutoff), GrowthStep(g, trial.genome, trial.target), radio,
             Motion(cfg.motion, cfg.medium.cutoff, trial.genome, g, radio, trial.camera,
-                   trial.controller, trial.memory, trial.sensor_noise),
+                   trial.controller, trial.sensor_noise),
             Actuate(trial.world), LocalStopStage(trial.local_stop, g, trial.world)]
 
 

@@ -4,10 +4,10 @@ and its wheel speeds.
 The paper's controller (springs and search, :class:`~swarm_mj.controller.FlockController`)
 is vectorised over the robots: the stage hands it one :class:`~swarm_mj.controller.Sensing`
 from which every robot's local view is a slice. Here the stage chooses the spring pairs
-(connections, or every pair within D with ``motion.spring_range``, or those remembered with
-``motion.connection_memory``), ties half-made and closing links like links, and adds the
-closing partners' make-way drift; loop functions add a goal's travel velocities and the
-unfolding flags (``s.travel``, ``s.unfolding``, ``s.straightening``, in ``pre_motion``).
+(connections, or every pair within D with ``motion.spring_range``), ties half-made and
+closing links like links, and adds the closing partners' make-way drift; loop functions
+add a goal's travel velocities and the unfolding flags (``s.travel``, ``s.unfolding``,
+``s.straightening``, in ``pre_motion``).
 Writes ``s.half``, ``s.wheels`` (N, 2) rad/s (with the wheels' noise) and ``s.forces``.
 """
 
@@ -32,8 +32,7 @@ class Motion(Stage):
         genome, growth: the trial's; radio: its :class:`~swarm_mj.sim.stages.Radio` (the
             flags and calls the robots received); camera: its
             :class:`~swarm_mj.sim.camera.Camera` (the centre); controller: the
-            :class:`~swarm_mj.controller.FlockController`; memory: its
-            :class:`~swarm_mj.controller.spring_pairs.ConnectionMemory` or None; noise: its
+            :class:`~swarm_mj.controller.FlockController`; noise: its
             :class:`~swarm_mj.sim.noise.SensorNoise` (wheel noise).
     """
 
@@ -41,9 +40,9 @@ class Motion(Stage):
     before = "pre_motion"
 
     def __init__(self, motion, cutoff: float, genome, growth, radio, camera, controller,
-                 memory, noise):
+                 noise):
         self.genome, self.growth, self.radio, self.camera = genome, growth, radio, camera
-        self.controller, self.memory, self.noise = controller, memory, noise
+        self.controller, self.noise = controller, noise
         self.params = controller.params
         self.n = growth.n
         self.cutoff = float(cutoff)
@@ -65,12 +64,7 @@ class Motion(Stage):
         if len(half):
             moving_inside = inside.copy()
             moving_inside[half[:, 1]] = True
-        if self.spring_range:  # every pair within D (connection memory moot)
-            near = pairs_in_range(poses[:, :2], self.cutoff)
-        elif self.memory is not None:
-            near = self.memory.update(edges, poses[:, :2], self.cutoff, s.step)
-        else:
-            near = edges
+        near = pairs_in_range(poses[:, :2], self.cutoff) if self.spring_range else edges
         springs, linked = spring_edges(near, tied, self.n)
         sensing = Sensing(
             poses=poses, edges=springs, linked=linked, in_structure=moving_inside, ir=s.ir,

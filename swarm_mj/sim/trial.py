@@ -23,7 +23,6 @@ from swarm_mj.config import ExperimentConfig
 from swarm_mj.config.feasibility import experiment_genome
 from swarm_mj.controller import FlockController
 from swarm_mj.controller.local_stop import LocalStop
-from swarm_mj.controller.spring_pairs import ConnectionMemory
 from swarm_mj.growth import Medium, target_structure
 from swarm_mj.seeding import trial_rngs
 from swarm_mj.sim.camera import Camera, Tracker
@@ -54,8 +53,6 @@ class Trial:
                              self.faults)
         self.params = build.motion_params(cfg, self.world)
         self.controller = FlockController(self.params, self.n)
-        hold = int(round(mo.connection_memory / w.control_period))
-        self.memory = ConnectionMemory(self.n, hold) if hold > 0 else None
         local = max(1, int(round(cfg.stop.local_hold_time / w.control_period)))
         self.local_stop = LocalStop(self.n, local,
                                     cfg.stop.speed_threshold * local * w.control_period,
