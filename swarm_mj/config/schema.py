@@ -30,6 +30,7 @@ REMOVED: dict[str, str] = {
     "motion.connection_memory": "measured worse: docs/settling.md",
     "motion.recruit_cone": "measured no better: docs/settling.md",
     "motion.recruit_patience": "measured no better: docs/settling.md",
+    "motion.structure_L_rep": "measured no better: docs/settling.md",
 }
 
 #: Values of a ``choices`` key that were removed, (dotted key, value) -> why.
@@ -115,11 +116,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "structure_repulsion_only": Key(
             "bool", False,
             doc="two unlinked robots of the structure only repel (no pull beyond L_rep)",
-        ),
-        "structure_L_rep": Key(
-            "float", 0.0, low=0.0,
-            doc="free length of the repulsion between two unlinked robots of the structure, m "
-                "(0 = L_rep)",
         ),
         "unfold": Key(
             "bool", False,

@@ -131,9 +131,8 @@ class FlockController:
             _NO_ROWS if bend is None else bend, bend is not None, drift, s.drift is not None,
             travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float),
             p.springs == "delta", p.structure_ignores_free, p.structure_repulsion_only,
-            p.structure_L_rep, p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band,
-            p.gain, p.speed_max, p.call_drift, p.call_guidance, p.search == "beta",
-            p.search_speed)
+            p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band, p.gain, p.speed_max,
+            p.call_drift, p.call_guidance, p.search == "beta", p.search_speed)
         err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
         along = fpmath.cos(err)
         front, right = self._columns

@@ -89,9 +89,8 @@ def _rel(poses, cos, sin, i, j):
 @numba.njit(cache=True)
 def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, calls, has_calls,
              bend, has_bend, extra, has_extra, travel, has_travel, centre,
-             delta, ignores_free, repulsion_only, structure_L_rep, k_att, L_att, k_rep, L_rep,
-             cutoff, cutoff_band, gain, speed_max, call_drift, call_guidance, beta,
-             search_speed):
+             delta, ignores_free, repulsion_only, k_att, L_att, k_rep, L_rep, cutoff,
+             cutoff_band, gain, speed_max, call_drift, call_guidance, beta, search_speed):
     """Springs, drifts and the velocity command of every robot.
 
     Args:
@@ -116,7 +115,6 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
     """
     n = poses.shape[0]
     force = np.zeros((n, 2))
-    L_struct = structure_L_rep if structure_L_rep > 0.0 else L_rep
     # lowest calls among each robot's connections (the first of the lowest, in order)
     seen = np.zeros(n, dtype=np.bool_)
     best = np.zeros(n, dtype=np.int64)
@@ -143,11 +141,9 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
             free_spring = free_spring and not si
         rep = (both and not lk) or free_spring
         if repulsion_only:
-            rep = rep and not (both and not lk and d > L_struct)
+            rep = rep and not (both and not lk and d > L_rep)
         k = k_att if att else (k_rep if rep else 0.0)
         length = L_att if att else L_rep
-        if structure_L_rep > 0.0 and both and not lk:
-            length = structure_L_rep
         if cutoff_band > 0.0 and not att:
             k = k * _clip((cutoff - d) / cutoff_band, 0.0, 1.0)
         if d > 0.0:

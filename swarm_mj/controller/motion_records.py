@@ -53,7 +53,6 @@ class MotionParams:
     k_bend: float = 0.0  # bending stiffness of chains (controller/bending.py), 0 = off
     contact_stop: float = 0.0  # springs do not push towards an IR reading below this, m
     contact_stop_drift: bool = True  # ... nor the drifts (call drift, make way, travel)
-    structure_L_rep: float = 0.0  # free length of unlinked structure pairs, m (0 = L_rep)
     leave_time: float = 3.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW

@@ -54,8 +54,6 @@ def spring_terms(
     its force goes to zero continuously at D instead of dropping when the connection is cut.
     With ``p.structure_repulsion_only``, two unlinked robots of the structure only push each
     other apart (no force beyond ``L_rep``, where the paper's spring would pull them together).
-    With ``p.structure_L_rep > 0``, that free length (not ``L_rep``) holds for two unlinked
-    robots of the structure.
     """
     d = np.hypot(rel[:, 0], rel[:, 1])
     both = self_in & nbr_in
@@ -64,13 +62,10 @@ def spring_terms(
     if p.structure_ignores_free:
         free_spring &= ~self_in
     rep = (both & ~linked) | free_spring
-    L_struct = p.structure_L_rep if p.structure_L_rep > 0.0 else p.L_rep
     if p.structure_repulsion_only:
-        rep &= ~(both & ~linked & (d > L_struct))
+        rep &= ~(both & ~linked & (d > p.L_rep))
     k = np.where(att, p.k_att, np.where(rep, p.k_rep, 0.0))
     length = np.where(att, p.L_att, p.L_rep)
-    if p.structure_L_rep > 0.0:
-        length = np.where(both & ~linked, p.structure_L_rep, length)
     if p.cutoff_band > 0.0:
         k = np.where(att, k, k * np.clip((p.cutoff - d) / p.cutoff_band, 0.0, 1.0))
     safe = np.where(d > 0.0, d, 1.0)

@@ -60,7 +60,6 @@ def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
         structure_ignores_free=mo.structure_ignores_free,
         structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
         contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
-        structure_L_rep=mo.structure_L_rep,
         control_period=cfg.world.control_period,
         ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
         robot_radius=world.robot_radius,

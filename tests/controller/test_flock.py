@@ -68,24 +68,6 @@ def test_unlinked_structure_robots_repel_and_gamma_ignores_free_robots():
     assert f[0, 0] == pytest.approx(-0.15) and f[1, 0] == pytest.approx(0.15)
 
 
-def test_structure_L_rep_sets_the_free_length_of_unlinked_structure_pairs_only():
-    p = params(springs="delta", search="beta", structure_repulsion_only=True,
-               structure_L_rep=0.2)
-    flags = np.array([True, True])
-    # two unlinked robots of the structure at 0.3 m: beyond 0.2, no force (L_rep = 0.6
-    # would push them apart); at 0.1 m, pushed apart by k_rep (0.2 - 0.1)
-    _, f = FlockController(p, 2).step(
-        sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [False], [True, True], flags=flags))
-    assert np.all(f == 0)
-    _, f = FlockController(p, 2).step(
-        sensing([[0, 0, 0], [0.1, 0, 0]], [[0, 1]], [False], [True, True], flags=flags))
-    assert f[0, 0] == pytest.approx(0.5 * (0.1 - 0.2))
-    # a free robot keeps L_rep
-    _, f = FlockController(p, 2).step(
-        sensing([[0, 0, 0], [0.3, 0, 0]], [[0, 1]], [False], [True, False], flags=flags))
-    assert f[1, 0] == pytest.approx(-0.5 * (0.3 - 0.6))
-
-
 def test_drive_forward_backward_turn_and_deadband():
     v, w = velocity_to_unicycle(np.array([[0.1, 0.0], [-0.1, 0.0], [0.0, 0.1], [0.001, 0]]),
                                 DRIVE)
@@ -148,8 +130,7 @@ def test_alpha_follows_an_obstacle_then_waits_on_a_request():
      dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02),
      dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02,
           contact_stop_drift=False),
-     dict(springs="delta", search="beta", structure_repulsion_only=True,
-          structure_L_rep=0.3),
+     dict(springs="delta", search="beta", structure_repulsion_only=True),
      dict(springs="delta", search="beta", k_bend=2.0, contact_stop=0.02, undamped=True),
      dict(springs="delta", search="beta", k_bend=2.0, undamped=True, no_reaction=True)],
 )

@@ -21,8 +21,8 @@ OPTIONS = [
          cutoff=0.5, cutoff_band=0.1),  # fig4
     dict(springs="delta", search="beta", cutoff=0.5, cutoff_band=0.1,
          structure_ignores_free=True, structure_repulsion_only=True, k_bend=0.6),
-    dict(springs="delta", search="beta", structure_repulsion_only=True, structure_L_rep=0.3,
-         call_drift=0.05, call_guidance=True),
+    dict(springs="delta", search="beta", structure_repulsion_only=True, call_drift=0.05,
+         call_guidance=True),
     dict(springs="delta", search="beta", k_bend=2.0, undamped=True, drift=True, travel=True),
     dict(springs="gamma", search="alpha", call_drift=0.05, drift=True),
 ]
