@@ -24,6 +24,20 @@ class Key:
 
 REQUIRED = object()
 
+#: Keys that were removed, dotted -> why: a file that sets one is told so, not "unknown key".
+REMOVED: dict[str, str] = {
+    "motion.branch_side": "measured no better: docs/settling.md",
+    "motion.connection_memory": "measured worse: docs/settling.md",
+    "motion.recruit_cone": "measured no better: docs/settling.md",
+    "motion.recruit_patience": "measured no better: docs/settling.md",
+    "motion.structure_L_rep": "measured no better: docs/settling.md",
+}
+
+#: Values of a ``choices`` key that were removed, (dotted key, value) -> why.
+REMOVED_CHOICES: dict[tuple[str, str], str] = {
+    ("motion.home", "body"): "measured worse: docs/settling.md",
+}
+
 SCHEMA: dict[str, dict[str, Key]] = {
     "experiment": {
         "name": Key("str", "", doc="experiment name (defaults to the file name)"),
@@ -103,11 +117,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False,
             doc="two unlinked robots of the structure only repel (no pull beyond L_rep)",
         ),
-        "structure_L_rep": Key(
-            "float", 0.0, low=0.0,
-            doc="free length of the repulsion between two unlinked robots of the structure, m "
-                "(0 = L_rep)",
-        ),
         "unfold": Key(
             "bool", False,
             doc="once no robot recruits, the structure drives without deadband or bending",
@@ -125,19 +134,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False,
             doc="springs act between every pair closer than D, not only over connections",
         ),
-        "connection_memory": Key(
-            "float", 0.0, low=0.0,
-            doc="springs also act over pairs connected within this many s, while closer than D",
-        ),
-        "recruit_cone": Key(
-            "float", 180.0, low=1.0, high=180.0,
-            doc="recruit_order = outward: ask only neighbours within this half-angle of the "
-                "growth direction, degrees (180 = no cone)",
-        ),
-        "recruit_patience": Key(
-            "float", 3.0, low=0.0,
-            doc="recruit_cone: after this long with nobody in the cone, ask anyone, s",
-        ),
         "contact_stop": Key(
             "float", 0.0, low=0.0, high=0.05,
             doc="springs do not push towards an IR reading closer than this, m (0 = off)",
@@ -147,10 +143,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
             doc="contact_stop also holds back the drifts (call drift, ...); false = springs only",
         ),
         "home": Key(
-            "str", "flock", choices=("flock", "structure", "recruiters", "body"),
-            doc="where searching robots head: the flock's centre, the structure's, the "
-                "recruiting robots' (the structure's once none recruits), or those recruiting "
-                "on the first port type (the body's tip; else the recruiters')",
+            "str", "flock", choices=("flock", "structure", "recruiters"),
+            doc="where searching robots head: the flock's centre, the structure's, or the "
+                "recruiting robots' (the structure's once none recruits)",
         ),
         "recruit_order": Key(
             "str", "id", choices=("id", "clearance", "outward"),
@@ -162,11 +157,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "bool", False,
             doc="a recruiter does not ask a neighbour whose link would cross a link of "
                 "one of its connections",
-        ),
-        "branch_side": Key(
-            "str", "away", choices=("away", "alternate"),
-            doc="recruit_order = outward: a branch (a leg's root) grows away from the structure "
-                "it sees, or square to its chain on alternate sides (by its gradient's parity)",
         ),
     },
     "faults": {

@@ -43,11 +43,7 @@ def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
     repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
     return Growth(genome, w.n_robots, medium, seed_agent=seed_robot,
                   repair_timeout=repair_steps, recruit_order=mo.recruit_order,
-                  recruit_cone=np.radians(mo.recruit_cone) if mo.recruit_cone < 180
-                  else np.pi,
-                  recruit_patience=int(round(mo.recruit_patience / w.control_period)),
-                  recruit_no_cross=mo.recruit_no_cross,
-                  branch_side=mo.branch_side)
+                  recruit_no_cross=mo.recruit_no_cross)
 
 
 def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
@@ -64,7 +60,6 @@ def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
         structure_ignores_free=mo.structure_ignores_free,
         structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
         contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
-        structure_L_rep=mo.structure_L_rep,
         control_period=cfg.world.control_period,
         ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
         robot_radius=world.robot_radius,
@@ -110,7 +105,7 @@ def stages(trial) -> list:
     return [Sense(trial.world, trial.camera, trial.sensor_noise),
             Neighbourhood(cfg.medium.cutoff), GrowthStep(g, trial.genome, trial.target), radio,
             Motion(cfg.motion, cfg.medium.cutoff, trial.genome, g, radio, trial.camera,
-                   trial.controller, trial.memory, trial.sensor_noise),
+                   trial.controller, trial.sensor_noise),
             Actuate(trial.world), LocalStopStage(trial.local_stop, g, trial.world)]
 
 
