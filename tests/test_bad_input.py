@@ -76,6 +76,9 @@ CASES = [
     ("misspelt-key", exp("n_robots = 20", "n_robot = 20"), RUN,
      E + "world.n_robot: found an unknown key, expected one of n_robots, fidelity, arena_size, "
      "walls, placement_size, obstacles, ir_range, control_period (did you mean 'n_robots'?)", 2),
+    ("unknown-profile", exp(), RUN + ["--set", "experiment.profile=fast"],
+     E + 'experiment.profile: found \'fast\', expected one of "" (none), settling, '
+     "settling-large", 2),
     ("string-for-int", exp("n_robots = 20", 'n_robots = "20"'), RUN,
      E + "world.n_robots: found '20' (str), expected an integer", 2),
     ("zero-robots", exp("n_robots = 20", "n_robots = 0"), RUN,

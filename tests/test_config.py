@@ -7,6 +7,8 @@ import pytest
 from swarm_mj.config import apply_overrides, load_experiment, validate
 from swarm_mj.errors import UserError
 
+ROOT_EXPERIMENTS = Path(__file__).parents[1] / "experiments"
+
 EXPERIMENTS = sorted(Path(__file__).parents[1].joinpath("experiments").glob("*.toml"))
 BASE = {"genome": {"preset": "chain"}, "world": {"n_robots": 4}}
 
@@ -125,3 +127,40 @@ def test_a_removed_key_or_value_is_refused_saying_so():
         assert _error({**BASE, section: {key: value}}) == (
             f"exp.toml: {dotted}: found {value!r}, expected one of {', '.join(choices)} "
             f"({value!r} was removed, {why})")
+
+
+def test_a_profile_sets_its_keys_and_each_stays_overridable(tmp_path):
+    from swarm_mj.campaign.identity import trial_id
+    from swarm_mj.config.profiles import PROFILES
+
+    exp = ROOT_EXPERIMENTS / "fig5_creature.toml"
+    plain = load_experiment(exp)
+    large = load_experiment(exp, ["experiment.profile=settling-large"])
+    for dotted, value in PROFILES["settling-large"].items():
+        section, key = dotted.split(".")
+        assert getattr(getattr(large, section), key) == value
+        assert getattr(getattr(plain, section), key) != value
+    # a key set beside the profile wins over it, in the file or by --set
+    own = load_experiment(exp, ["experiment.profile=settling-large", "motion.k_bend=0.5",
+                                "motion.home=flock"])
+    assert (own.motion.k_bend, own.motion.home, own.motion.unfold) == (0.5, "flock", True)
+    # the trial's identity is that of the expanded keys, not of the profile's name
+    spelt = load_experiment(exp, [f"{k}={str(v).lower() if isinstance(v, bool) else repr(v)}"
+                                  for k, v in PROFILES["settling-large"].items()])
+    assert trial_id(spelt, 3) == trial_id(large, 3) != trial_id(plain, 3)
+
+
+def test_the_scaling_sweep_rows_get_their_profiles():
+    from swarm_mj.campaign import load_sweep
+
+    sweep = load_sweep(ROOT_EXPERIMENTS / "sweeps" / "scaling.toml", [], seeds=range(1))
+    chains = [c for c in sweep.configs if c.genome.preset == "chain"]
+    creatures = [c for c in sweep.configs if c.genome.preset == "creature"]
+    assert len(chains) == 5 and len(creatures) == 4
+    for c in chains:
+        assert c.motion.recruit_no_cross and c.motion.home == "flock" and not c.motion.unfold
+        assert c.motion.spring_range and c.motion.k_bend == 2.0
+    for c in creatures:
+        assert not c.motion.recruit_no_cross and c.motion.home == "recruiters"
+        assert c.motion.unfold and c.motion.unfold_straighten == 300.0
+        assert c.motion.recruit_order == "outward" and c.motion.contact_stop == 0.015

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from swarm_mj.config.profiles import expand_profile
 from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
 
@@ -110,7 +111,8 @@ def _check_value(source: str, key: str, value: Any, spec: Key) -> Any:
         if spec.choices and value not in spec.choices:
             why = REMOVED_CHOICES.get((key, value))
             gone = f" ({value!r} was removed, {why})" if why else ""
-            raise UserError(source, key, repr(value), "one of " + ", ".join(spec.choices) + gone)
+            names = ", ".join(c or '"" (none)' for c in spec.choices)
+            raise UserError(source, key, repr(value), "one of " + names + gone)
         return value
     if kind == "pair":
         if not isinstance(value, (list, tuple)) or len(value) not in (0, 2):
@@ -171,7 +173,9 @@ def check_not_removed(source: str, dotted: str) -> None:
 
 
 def validate(data: dict, source: str) -> ExperimentConfig:
-    """Validate a nested dict (as read from TOML) against :data:`SCHEMA`."""
+    """Validate a nested dict (as read from TOML) against :data:`SCHEMA`, its
+    ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`)."""
+    data = expand_profile(data)
     raw: dict[str, dict[str, Any]] = {}
     for section in data:
         if section not in SCHEMA:

@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from swarm_mj.config.profiles import PROFILES
+
 
 @dataclass(frozen=True)
 class Key:
@@ -42,6 +44,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "experiment": {
         "name": Key("str", "", doc="experiment name (defaults to the file name)"),
         "description": Key("str", "", doc="free text"),
+        "profile": Key("str", "", choices=("", *PROFILES),
+                       doc="a named bundle of keys, each overridable: settling (large "
+                           "chains), settling-large (creatures in large flocks); "
+                           "swarm_mj/config/profiles.py"),
     },
     "genome": {
         "preset": Key("str", "", doc="a genome in experiments/genomes/ (chain, creature)"),
