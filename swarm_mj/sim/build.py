@@ -130,5 +130,7 @@ def loop_functions(trial) -> list:
         travel = Travel(loco, TravelTracker(loco.params.goal, lo.travel, lo.min_match,
                                             lo.duration, zone=zone), lo.start)
         out.append(travel)
-    out += [Milestones(), StopRule(cfg.stop, w.control_period, trial.world.poses, travel)]
+    local_stop = next(stage for stage in trial.stages if stage.name == "local_stop")
+    out += [Milestones(local_stop),
+            StopRule(cfg.stop, w.control_period, trial.world.poses, travel)]
     return out

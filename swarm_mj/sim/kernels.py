@@ -160,3 +160,17 @@ def mean_xy(poses):
     out[0] = sx / poses.shape[0]
     out[1] = sy / poses.shape[0]
     return out
+
+
+@numba.njit(cache=True)
+def still(history, k, window, max_move):
+    """The stop rule's test (:func:`swarm_mj.sim.stop_rule.still`): every robot moved less
+    than ``max_move`` (m) over the last ``window`` ticks; ``history`` (window + 1, N, 2) is
+    a ring buffer of positions whose newest row is tick ``k``. ``hypot`` is the C library's,
+    as ``np.hypot``'s; a NaN distance is not still."""
+    a = history[k % (window + 1)]
+    b = history[(k - window) % (window + 1)]
+    for i in range(a.shape[0]):
+        if not np.hypot(a[i, 0] - b[i, 0], a[i, 1] - b[i, 1]) < max_move:
+            return False
+    return True

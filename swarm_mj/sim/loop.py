@@ -77,6 +77,10 @@ class TickState:
     forces: np.ndarray | None = None
 
 
+#: The hooks the trial calls on the loop functions that override them, by name.
+HOOKS = ("pre_step", "pre_motion", "pre_actuate", "post_step", "holds_open")
+
+
 class LoopFunction:
     """Base class: every hook does nothing. ``trial`` is the
     :class:`~swarm_mj.sim.trial.Trial`, ``record`` its

@@ -118,7 +118,7 @@ class Radio(Stage):
     def run(self, s: TickState) -> None:
         g = self.growth
         silent, e = g.silent, s.edges
-        radio = e[~(silent[e[:, 0]] | silent[e[:, 1]])]
+        radio = e[~(silent[e[:, 0]] | silent[e[:, 1]])] if silent.any() else e
         s.inside = g.in_structure()
         self.flags, self.calls, s.callers = floods(self.flags, self.calls, radio, SEED_ROBOT,
                                                    s.inside, silent, g.out_state)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+import swarm_mj.sim.kernels as kernels
 from swarm_mj.sim.loop import LoopFunction, TickInfo
 
 
@@ -23,9 +24,9 @@ def round_time(t: float | None) -> float | None:
 
 def still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:
     """Every robot moved less than ``max_move`` (m) over the last ``window`` ticks.
-    ``history`` is a ring buffer (window + 1, N, 2) of positions; tick ``k`` is the newest."""
-    moved = history[k % (window + 1)] - history[(k - window) % (window + 1)]
-    return bool(np.all(np.hypot(moved[:, 0], moved[:, 1]) < max_move))
+    ``history`` is a ring buffer (window + 1, N, 2) of positions; tick ``k`` is the newest
+    (compiled: :func:`swarm_mj.sim.kernels.still`)."""
+    return bool(kernels.still(history, int(k), int(window), float(max_move)))
 
 
 class StopRule(LoopFunction):
@@ -42,19 +43,22 @@ class StopRule(LoopFunction):
         self.max_move = stop.speed_threshold * self.hold
         self.history = np.empty((self.window + 1, len(poses), 2))  # ring buffer of positions
         self.history[0] = poses[:, :2]
+        kernels.still(self.history, 0, self.window, self.max_move)  # load the kernel now
         self.travel = travel
         self.t_equilibrium: float | None = None
         self.done = False
         self._events: list[str] = []
 
     def post_step(self, trial, info: TickInfo) -> None:
-        k, t = trial.step_index, trial.sim_time
+        k = trial.step_index
         self.history[k % (self.window + 1)] = trial.world.poses[:, :2]
-        self._events = []
+        if self._events:
+            self._events = []
         if self.travel is not None and self.travel.started:
             return  # the travel decides the end
-        if info.settled and k >= self.window and still(self.history, k, self.window,
-                                                       self.max_move):
+        if info.settled and k >= self.window and kernels.still(self.history, k, self.window,
+                                                               self.max_move):
+            t = trial.sim_time
             self.t_equilibrium = t - self.hold
             if self.travel is None:
                 self.done = True
@@ -77,21 +81,18 @@ class Milestones(LoopFunction):
     """``t_complete_s``: the first tick the phenotype matched; ``t_local_stop_s``: the
     first tick every robot judged itself done; ``robots_done`` at the end."""
 
-    def __init__(self):
+    def __init__(self, local_stop):
+        self.local_stop = local_stop  # the trial's LocalStopStage (its ``done`` (N,) bool)
         self.t_complete: float | None = None
         self.t_local: float | None = None
-        self.robots_done = 0
 
     def post_step(self, trial, info: TickInfo) -> None:
-        t = trial.sim_time
-        if info.phenotype == "match" and self.t_complete is None:
-            self.t_complete = t
-        done = trial.local_done
-        if self.t_local is None and done.all():
-            self.t_local = t  # every robot judges by itself that it is done
-        self.robots_done = int(done.sum())
+        if self.t_complete is None and info.phenotype == "match":
+            self.t_complete = trial.sim_time
+        if self.t_local is None and self.local_stop.done.all():
+            self.t_local = trial.sim_time  # every robot judges by itself that it is done
 
     def report(self, record) -> None:
         record.t_complete_s = round_time(self.t_complete)
         record.t_local_stop_s = round_time(self.t_local)
-        record.robots_done = self.robots_done
+        record.robots_done = int(self.local_stop.done.sum())

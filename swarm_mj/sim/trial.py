@@ -27,7 +27,7 @@ from swarm_mj.growth import Medium, target_structure
 from swarm_mj.seeding import trial_rngs
 from swarm_mj.sim.camera import Camera, Tracker
 from swarm_mj.sim.faults import Faults
-from swarm_mj.sim.loop import TickInfo, TickState
+from swarm_mj.sim.loop import HOOKS, LoopFunction, TickInfo, TickState
 from swarm_mj.sim.noise import SensorNoise
 from swarm_mj.sim.shape import shape_metrics
 from swarm_mj.sim.stages import SEED_ROBOT
@@ -59,6 +59,11 @@ class Trial:
                                     near=0.9 * m.cutoff)
         self.stages = build.stages(self)
         self.loop_functions = build.loop_functions(self)
+        self._by_name = {stage.name: stage for stage in self.stages}
+        # the hooks each loop function overrides (the base class's do nothing), by hook name
+        self._hooks = {hook: [getattr(lf, hook) for lf in self.loop_functions
+                              if getattr(type(lf), hook) is not getattr(LoopFunction, hook)]
+                       for hook in HOOKS}
         self.timings = {stage.name: 0.0 for stage in self.stages}  # s, summed over ticks
         self.step_index = 0
         self.last_forces = np.zeros((self.n, 2))
@@ -68,7 +73,7 @@ class Trial:
         self._half = np.zeros((0, 3), dtype=np.int64)
 
     def _stage(self, name: str):
-        return next(s for s in self.stages if s.name == name)
+        return self._by_name[name]
 
     @property
     def sim_time(self) -> float:
@@ -108,13 +113,13 @@ class Trial:
         """Advance one control period: every stage in order, with the loop functions'
         hooks; the time each stage took is added to :attr:`timings`."""
         s = TickState(step=self.step_index, t=self.sim_time)
-        loops, timings = self.loop_functions, self.timings
-        for lf in loops:
-            lf.pre_step(self, s)
+        hooks, timings = self._hooks, self.timings
+        for hook in hooks["pre_step"]:
+            hook(self, s)
         for stage in self.stages:
             if stage.before is not None:
-                for lf in loops:
-                    getattr(lf, stage.before)(self, s)
+                for hook in hooks[stage.before]:
+                    hook(self, s)
             t0 = time.perf_counter()
             stage.run(s)
             timings[stage.name] += time.perf_counter() - t0
@@ -124,14 +129,14 @@ class Trial:
                                                                             s.edges, s)
         info = TickInfo(links=len(s.links), structure_size=int(s.inside.sum()),
                         phenotype=s.phenotype, settled=self.settled(), faults=len(s.struck))
-        for lf in loops:
-            lf.post_step(self, info)
+        for hook in hooks["post_step"]:
+            hook(self, info)
         return info
 
     def settled(self) -> bool:
         """No new link can be made (:meth:`~swarm_mj.sim.stages.GrowthStep.settled`), and
         no loop function holds the structure open (a fault still to come)."""
-        if len(self._half) or any(lf.holds_open(self) for lf in self.loop_functions):
+        if len(self._half) or any(hold(self) for hold in self._hooks["holds_open"]):
             return False  # a link is being made, or a fault is still to come
         return self._stage("growth").settled(self._half)
 
