@@ -39,15 +39,15 @@ def scene_info(trial) -> SceneInfo:
 
 def frame(trial, info: TickInfo) -> Frame:
     """The observers' view of the tick just made by ``trial``."""
-    g = trial.growth
+    g, s = trial.growth, trial.last_state
     state = g.robot_state()
     state[trial.faults.dead] = DEAD
     shape = trial.shape()
     return Frame(
         step=trial.step_index, sim_time=trial.sim_time, poses=trial.world.poses,
-        connections=trial.last_edges, links=g.links(), robot_state=state,
+        connections=s.edges, links=g.links(), robot_state=state,
         port_states=np.stack([g.in_state, g.out_state], axis=-1),
-        gradients=g.grad.copy(), forces=trial.last_forces, ir=trial.last_ir,
+        gradients=g.grad.copy(), forces=s.forces, ir=s.ir,
         events=list(trial.faults.events) + list(g.events),
         metrics={
             "links": info.links, "structure_size": info.structure_size,

@@ -164,7 +164,7 @@ def mean_xy(poses):
 
 @numba.njit(cache=True)
 def still(history, k, window, max_move):
-    """The stop rule's test (:func:`swarm_mj.sim.stop_rule.still`): every robot moved less
+    """The stop rule's test (:class:`swarm_mj.sim.stop_rule.StopRule`): every robot moved less
     than ``max_move`` (m) over the last ``window`` ticks; ``history`` (window + 1, N, 2) is
     a ring buffer of positions whose newest row is tick ``k``. ``hypot`` is the C library's,
     as ``np.hypot``'s; a NaN distance is not still."""

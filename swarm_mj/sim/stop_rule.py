@@ -22,13 +22,6 @@ def round_time(t: float | None) -> float | None:
     return None if t is None else round(t, 6)
 
 
-def still(history: np.ndarray, k: int, window: int, max_move: float) -> bool:
-    """Every robot moved less than ``max_move`` (m) over the last ``window`` ticks.
-    ``history`` is a ring buffer (window + 1, N, 2) of positions; tick ``k`` is the newest
-    (compiled: :func:`swarm_mj.sim.kernels.still`)."""
-    return bool(kernels.still(history, int(k), int(window), float(max_move)))
-
-
 class StopRule(LoopFunction):
     """Settled and still: ``finished()``; ``t_equilibrium_s`` = the start of the still window.
 

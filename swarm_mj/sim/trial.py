@@ -66,11 +66,7 @@ class Trial:
                        for hook in HOOKS}
         self.timings = {stage.name: 0.0 for stage in self.stages}  # s, summed over ticks
         self.step_index = 0
-        self.last_forces = np.zeros((self.n, 2))
-        self.last_ir = np.zeros((self.n, 8))
-        self.last_edges = np.zeros((0, 2), dtype=np.int64)
-        self.last_state: TickState | None = None
-        self._half = np.zeros((0, 3), dtype=np.int64)
+        self.last_state: TickState | None = None  # what the last tick's stages handed on
 
     def _stage(self, name: str):
         return self._by_name[name]
@@ -124,9 +120,7 @@ class Trial:
             stage.run(s)
             timings[stage.name] += time.perf_counter() - t0
         self.step_index += 1
-        self._half = s.half
-        self.last_forces, self.last_ir, self.last_edges, self.last_state = (s.forces, s.ir,
-                                                                            s.edges, s)
+        self.last_state = s
         info = TickInfo(links=len(s.links), structure_size=int(s.inside.sum()),
                         phenotype=s.phenotype, settled=self.settled(), faults=len(s.struck))
         for hook in hooks["post_step"]:
@@ -136,9 +130,10 @@ class Trial:
     def settled(self) -> bool:
         """No new link can be made (:meth:`~swarm_mj.sim.stages.GrowthStep.settled`), and
         no loop function holds the structure open (a fault still to come)."""
-        if len(self._half) or any(hold(self) for hold in self._hooks["holds_open"]):
+        half = self.last_state.half if self.last_state is not None else np.zeros((0, 3))
+        if len(half) or any(hold(self) for hold in self._hooks["holds_open"]):
             return False  # a link is being made, or a fault is still to come
-        return self._stage("growth").settled(self._half)
+        return self._stage("growth").settled(half)
 
     def finished(self) -> bool:
         """A loop function ends the run (the stop rule, a travel's end)."""
