@@ -25,6 +25,7 @@ COMMANDS = {
     "bench": "print performance figures",
     "fingerprint": "hash the full state of fixed cases every tick (the bit-identity check)",
     "view": "open a run's recording in rerun, or an experiment's scene in MuJoCo's viewer",
+    "migrate": "rewrite experiment or sweep files of an earlier key layout into the current one",
 }
 
 

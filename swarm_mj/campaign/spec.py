@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from swarm_mj.config import (
+    MOVED,
     REMOVED,
     SCHEMA,
     ExperimentConfig,
@@ -152,6 +153,9 @@ def _check_key(source: str, where: str, key: Any) -> str:
     if isinstance(key, str) and key in REMOVED:
         raise UserError(source, where, f"the key {key!r}, which was removed ({REMOVED[key]})",
                         "none of it")
+    if isinstance(key, str) and key in MOVED:
+        raise UserError(source, where, f"the key {key!r}, which moved",
+                        f"{MOVED[key]} (swarm-mj migrate FILE.toml rewrites the file)")
     if not isinstance(key, str) or not _known_key(key):
         hint = did_you_mean(key, [f"{s}.{k}" for s, keys in SCHEMA.items() for k in keys])
         raise UserError(source, where, f"the key {key!r}",

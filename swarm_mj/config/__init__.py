@@ -1,28 +1,17 @@
 """Experiment files: load a TOML, validate every key, apply ``--set`` overrides.
 
-An experiment file has the sections below; every key is optional except where marked,
-and an unknown section or key, a value of the wrong type or out of range is a
+An experiment file has the sections of :data:`~swarm_mj.config.sections.SECTIONS`, each a
+frozen dataclass owned by its component (``[motion]`` -> ``MotionSettings``, ...): its
+fields are the section's keys, with type, default, bounds, unit, doc and the keys each
+needs (:mod:`swarm_mj.config.fields`). Every key is optional except ``world.n_robots``;
+an unknown section or key, a value of the wrong type or out of range, a key that moved or
+was removed, and a key set where it does nothing are each a
 :class:`~swarm_mj.errors.UserError` naming the file and the dotted key. Lengths are in
-metres, times in seconds, angles in radians.
+metres, times in seconds, angles in radians (a key written in degrees says so and is
+converted once, here).
 
-    [experiment]  name, description
-    [genome]      preset | path, params = {xN = 7, yN = 3}
-    [world]       n_robots (required), fidelity, arena_size, walls, placement_size,
-                  obstacles, ir_range, control_period
-    [medium]      cutoff (D), loss, latency, duplicate
-    [motion]      springs (gamma | delta), search (alpha | beta), k_att, L_att, k_rep,
-                  L_rep, gain, speed_max, deadband, turn_gain, search_speed, ...
-    [faults]      kill_time, kill_count, kill_from, kill_rate, remove_dead, stall_*, mute_*
-    [repair]      timeout
-    [noise]       ir_sigma, ir_dropout, wheel_sigma, wheel_slip
-    [tracking]    position_sigma, yaw_sigma, rate
-    [objects]     items (movable boxes and cylinders), goals (goal zones)
-    [locomotion]  goal, leader, start, speed, duration, travel, min_match, steer, arrive_radius,
-                  carry, carry_turn, approach, square
-    [stop]        max_time, speed_threshold, hold_time
-
-See ``docs/experiments.md`` for every key with its meaning and default; the keys, their
-types, defaults and ranges are :data:`swarm_mj.config.schema.SCHEMA`.
+The key reference is generated from the dataclasses (:mod:`swarm_mj.config.reference`).
+Loading and validating imports no MuJoCo.
 """
 
 from __future__ import annotations
@@ -34,38 +23,32 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from swarm_mj.config.fields import show
 from swarm_mj.config.profiles import expand_profile
-from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
+from swarm_mj.config.schema import MOVED, REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
+from swarm_mj.config.sections import SECTIONS
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
 
 
 @dataclass(frozen=True)
-class Section:
-    """A validated config section: attribute access to its keys."""
-
-    values: dict[str, Any]
-
-    def __getattr__(self, name: str) -> Any:
-        try:
-            return self.values[name]
-        except KeyError:
-            raise AttributeError(name) from None
-
-
-@dataclass(frozen=True)
 class ExperimentConfig:
-    """A validated experiment: one :class:`Section` per schema section.
+    """A validated experiment: ``cfg.motion`` is the ``[motion]`` section's dataclass
+    (:class:`~swarm_mj.config.sections.MotionSettings`), and so on for every section.
 
-    ``source`` is the file it came from; ``raw`` the validated nested dict (what
-    ``--set`` overrides act on, and what is written next to the results).
+    ``source`` is the file it came from; ``raw`` the validated nested dict as the file
+    writes it, defaults filled in (what ``--set`` overrides act on, what the trial's
+    identity hashes, and what is written next to the results as ``config.json``);
+    ``sections`` the dataclasses, in SI units.
     """
 
     source: str
     raw: dict[str, dict[str, Any]]
+    sections: dict[str, Any]
 
-    def __getattr__(self, name: str) -> Section:
-        if name in SCHEMA:
-            return Section(self.raw[name])
+    def __getattr__(self, name: str) -> Any:
+        sections = self.__dict__.get("sections", {})
+        if name in sections:
+            return sections[name]
         raise AttributeError(name)
 
     @property
@@ -166,15 +149,44 @@ def _check_obstacle(source: str, key: str, obstacle: Any) -> dict:
 
 
 def check_not_removed(source: str, dotted: str) -> None:
-    """Refuse a key that was removed (:data:`~swarm_mj.config.schema.REMOVED`), saying why."""
+    """Refuse a key that was removed or moved (:data:`~swarm_mj.config.schema.REMOVED`,
+    :data:`~swarm_mj.config.schema.MOVED`), saying why or where it went."""
     why = REMOVED.get(dotted)
     if why is not None:
         raise UserError(source, dotted, f"a key that was removed ({why})", "none of it")
+    if dotted in MOVED:
+        raise UserError(source, dotted, "a key that moved",
+                        f"{MOVED[dotted]} (swarm-mj migrate FILE.toml rewrites the file)")
+
+
+def check_needs(source: str, raw: dict[str, dict[str, Any]]) -> None:
+    """Refuse a key set away from its default where it does nothing: each of its
+    :class:`~swarm_mj.config.fields.Need` must hold (``raw`` validated, defaults filled)."""
+    for section, keys in SCHEMA.items():
+        for name, spec in keys.items():
+            value = raw[section][name]
+            if not spec.needs or value == spec.default:
+                continue
+            others = [(need, raw[need.other.split(".")[0]][need.other.split(".")[1]])
+                      for need in spec.needs]
+            if all(need.holds(v) for need, v in others):
+                continue
+            found = " and ".join(f"{need.other} = {show(v)}" for need, v in others)
+            raise UserError(source, f"{section}.{name}", f"{show(value)} with {found}",
+                            " and ".join(need.describe() for need in spec.needs)
+                            + f" (or {name} = {show(spec.default)})")
+
+
+def sections_of(raw: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The section dataclasses of a validated ``raw`` dict, units converted to SI."""
+    return {name: cls(**{k: SCHEMA[name][k].to_si(v) for k, v in raw[name].items()})
+            for name, cls in SECTIONS.items()}
 
 
 def validate(data: dict, source: str) -> ExperimentConfig:
     """Validate a nested dict (as read from TOML) against :data:`SCHEMA`, its
-    ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`)."""
+    ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`); every key's
+    needs are checked last (:func:`check_needs`)."""
     data = expand_profile(data)
     raw: dict[str, dict[str, Any]] = {}
     for section in data:
@@ -204,13 +216,8 @@ def validate(data: dict, source: str) -> ExperimentConfig:
     if bool(g["preset"]) == bool(g["path"]):
         raise UserError(source, "genome", f"preset={g['preset']!r}, path={g['path']!r}",
                         "exactly one of genome.preset and genome.path")
-    mo = raw["motion"]
-    if mo["unfold_straighten"] > 0.0 and not (mo["unfold"] and mo["k_bend"] > 0.0):
-        raise UserError(source, "motion.unfold_straighten",
-                        f"{mo['unfold_straighten']:g} with motion.unfold = "
-                        f"{str(mo['unfold']).lower()} and motion.k_bend = {mo['k_bend']:g}",
-                        "motion.unfold = true and motion.k_bend > 0 (or unfold_straighten = 0)")
-    return ExperimentConfig(source=source, raw=raw)
+    check_needs(source, raw)
+    return ExperimentConfig(source=source, raw=raw, sections=sections_of(raw))
 
 
 def _parse_override(text: str) -> tuple[list[str], Any]:

@@ -33,9 +33,9 @@ _SPRINGS = {
 
 #: Profile name -> {dotted key: value}.
 PROFILES: dict[str, dict[str, Any]] = {
-    "settling": {**_SPRINGS, "motion.recruit_no_cross": True},
+    "settling": {**_SPRINGS, "recruit.no_cross": True},
     "settling-large": {**_SPRINGS, "motion.home": "recruiters",
-                       "motion.recruit_order": "outward", "motion.contact_stop": 0.015,
+                       "recruit.order": "outward", "motion.contact_stop": 0.015,
                        "motion.unfold": True, "motion.unfold_straighten": 300.0},
 }
 

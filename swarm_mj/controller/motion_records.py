@@ -13,46 +13,32 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj.config.sections import MotionSettings
 from swarm_mj.controller.drive import DriveParams
 
 HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
 MODE_NAMES = ("home", "follow", "wait", "leave")
 
 
-@dataclass(frozen=True)
-class MotionParams:
-    """Everything the motion controller needs; lengths m, times s, speeds m/s.
+@dataclass(frozen=True, kw_only=True)
+class MotionParams(MotionSettings):
+    """Everything the motion controller needs: the ``[motion]`` keys
+    (:class:`~swarm_mj.config.sections.MotionSettings`, inherited), the recruiters' calls
+    of ``[recruit]``, the cutoff D and the robot's sensors and drive; lengths m, times s,
+    speeds m/s.
 
     ``ir_angles`` (8,) are the sensor directions in the robot frame (rad, 0 = forward,
     positive = left).
     """
 
-    springs: str
-    search: str
-    k_att: float
-    L_att: float
-    k_rep: float
-    L_rep: float
-    gain: float
-    speed_max: float
-    search_speed: float
-    follow_distance: float
-    wait_time: float
     control_period: float
     ir_range: float
     ir_angles: np.ndarray
     robot_radius: float
     drive: DriveParams
-    call_drift: float = 0.0
-    call_guidance: bool = False
-    follow_timeout: float = 20.0  # s; 0 = never (the paper's search)
+    call_drift: float = 0.0  # m/s, [recruit] call_drift
+    call_guidance: bool = False  # [recruit] call_guidance
     cutoff: float = np.inf  # D, m: connections are no longer than this
-    cutoff_band: float = 0.0  # non-link springs fade to 0 over this much below D, m (0 = off)
-    structure_ignores_free: bool = False  # robots in the structure feel no free robot's spring
-    structure_repulsion_only: bool = False  # unlinked structure pairs: no pull beyond L_rep
-    k_bend: float = 0.0  # bending stiffness of chains (controller/bending.py), 0 = off
-    contact_stop: float = 0.0  # springs do not push towards an IR reading below this, m
-    contact_stop_drift: bool = True  # ... nor the drifts (call drift, make way, travel)
     leave_time: float = 3.0
     lost_time: float = 4.0
     follow_gain: float = 40.0  # rad/s per metre of distance error, FOLLOW

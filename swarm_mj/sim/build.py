@@ -11,9 +11,19 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_mj.config import ExperimentConfig
+from swarm_mj.config.fields import values_of
 from swarm_mj.controller import DriveParams, MotionParams
 from swarm_mj.errors import UserError
 from swarm_mj.growth import Growth
+
+#: A leader whose centre is within the object's footprint radius plus its own radius plus
+#: this gap touches the object (pushing, ``[locomotion] steer = "object"``), m: the 2 cm
+#: of bumper and tracking slack between touching and reading as touching.
+TOUCH_MARGIN = 0.02
+
+#: The robot-local stop rule looks at connections shorter than this share of D: a
+#: connection near D that a resting robot makes and loses tick by tick is not a change.
+LOCAL_STOP_NEAR = 0.9
 
 
 def build_world(cfg: ExperimentConfig, rng: np.random.Generator):
@@ -37,30 +47,22 @@ def build_world(cfg: ExperimentConfig, rng: np.random.Generator):
 
 
 def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
-    """The growth protocol of every robot, with the recruitment keys of ``[motion]`` and
-    the repair timeout in ticks."""
-    w, mo = cfg.world, cfg.motion
+    """The growth protocol of every robot, with ``[recruit]``'s order and the repair
+    timeout in ticks."""
+    w, rec = cfg.world, cfg.recruit
     repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
     return Growth(genome, w.n_robots, medium, seed_agent=seed_robot,
-                  repair_timeout=repair_steps, recruit_order=mo.recruit_order,
-                  recruit_no_cross=mo.recruit_no_cross)
+                  repair_timeout=repair_steps, recruit_order=rec.order,
+                  recruit_no_cross=rec.no_cross)
 
 
 def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
-    """The controller's parameters: ``[motion]``, the cutoff D and the robot's sensors and
-    drive."""
-    m, mo = cfg.medium, cfg.motion
+    """The controller's parameters: ``[motion]`` as it is, ``[recruit]``'s calls, the
+    cutoff D and the robot's sensors and drive."""
+    mo, rec = cfg.motion, cfg.recruit
     return MotionParams(
-        springs=mo.springs, search=mo.search, k_att=mo.k_att, L_att=mo.L_att,
-        k_rep=mo.k_rep, L_rep=mo.L_rep, gain=mo.gain, speed_max=mo.speed_max,
-        search_speed=mo.search_speed, follow_distance=mo.follow_distance,
-        wait_time=mo.wait_time, call_drift=mo.call_drift,
-        call_guidance=mo.call_guidance, follow_timeout=mo.follow_timeout,
-        cutoff=m.cutoff, cutoff_band=mo.cutoff_band,
-        structure_ignores_free=mo.structure_ignores_free,
-        structure_repulsion_only=mo.structure_repulsion_only, k_bend=mo.k_bend,
-        contact_stop=mo.contact_stop, contact_stop_drift=mo.contact_stop_drift,
-        control_period=cfg.world.control_period,
+        **values_of(mo), call_drift=rec.call_drift, call_guidance=rec.call_guidance,
+        cutoff=cfg.medium.cutoff, control_period=cfg.world.control_period,
         ir_range=world.ir_range, ir_angles=np.asarray(world.ir_angles),
         robot_radius=world.robot_radius,
         drive=DriveParams(world.wheel_radius, world.axle_track, world.max_wheel_speed,
@@ -70,7 +72,7 @@ def motion_params(cfg: ExperimentConfig, world) -> MotionParams:
 
 def locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
     """The :class:`~swarm_mj.controller.locomotion.Locomotion` of ``[locomotion]``, or None
-    when it is off (no goal). ``robot_radius`` m."""
+    when it is off (no goal). ``robot_radius`` m; ``carry_turn`` arrives in radians."""
     lo = cfg.locomotion
     if not lo.goal:
         return None
@@ -82,10 +84,10 @@ def locomotion(cfg: ExperimentConfig, genome, n: int, robot_radius: float):
     return Locomotion(LocomotionParams(
         np.asarray(lo.goal, dtype=float), role_code(genome, lo.leader), lo.speed,
         lo.arrive_radius, steer=lo.steer, carry=lo.carry,
-        carry_turn=float(np.radians(lo.carry_turn)), approach=lo.approach,
+        carry_turn=lo.carry_turn, approach=lo.approach,
         square=lo.square,
         object_radius=footprint_radius(items[0]) if items else 0.0,
-        contact=footprint_radius(items[0]) + robot_radius + 0.02 if items else 0.0), n)
+        contact=footprint_radius(items[0]) + robot_radius + TOUCH_MARGIN if items else 0.0), n)
 
 
 def stages(trial) -> list:

@@ -56,7 +56,7 @@ class Trial:
         local = max(1, int(round(cfg.stop.local_hold_time / w.control_period)))
         self.local_stop = LocalStop(self.n, local,
                                     cfg.stop.speed_threshold * local * w.control_period,
-                                    near=0.9 * m.cutoff)
+                                    near=build.LOCAL_STOP_NEAR * m.cutoff)
         self.stages = build.stages(self)
         self.loop_functions = build.loop_functions(self)
         self._by_name = {stage.name: stage for stage in self.stages}
