@@ -71,7 +71,7 @@ CASES = [
     # ---- experiment files
     ("unknown-section", exp(extra="[wrold]\n"), RUN,
      E + "wrold: found an unknown section, expected one of experiment, genome, world, medium, "
-     "motion, faults, repair, noise, tracking, objects, locomotion, stop "
+     "motion, recruit, faults, repair, noise, tracking, objects, locomotion, stop "
      "(did you mean 'world'?)", 2),
     ("misspelt-key", exp("n_robots = 20", "n_robot = 20"), RUN,
      E + "world.n_robot: found an unknown key, expected one of n_robots, fidelity, arena_size, "
@@ -106,13 +106,9 @@ CASES = [
     ("loss-above-range", exp(extra="loss = 1.5\n"), RUN,
      E + "motion.loss: found an unknown key, expected one of springs, search, k_att, L_att, "
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
-     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
-     "cutoff_band, "
-     "structure_ignores_free, structure_repulsion_only, unfold, "
-     "unfold_straighten, k_bend, "
-     "spring_range, "
-     "contact_stop, contact_stop_drift, home, "
-     "recruit_order, recruit_no_cross", 2),
+     "wait_time, follow_timeout, closing_pull, closing_make_way, cutoff_band, "
+     "structure_ignores_free, structure_repulsion_only, unfold, unfold_straighten, k_bend, "
+     "spring_range, contact_stop, contact_stop_drift, home", 2),
     ("removed-key", exp(extra='branch_side = "alternate"\n'), RUN,
      E + "motion.branch_side: found a key that was removed (measured no better: "
      "docs/settling.md), expected none of it", 2),
@@ -187,17 +183,34 @@ CASES = [
     ("set-misspelt", exp(), RUN + ["--set", "motion.katt=1"],
      E + "motion.katt: found an unknown key, expected one of springs, search, k_att, L_att, "
      "k_rep, L_rep, gain, speed_max, deadband, turn_gain, search_speed, follow_distance, "
-     "wait_time, call_drift, call_guidance, follow_timeout, closing_pull, closing_make_way, "
-     "cutoff_band, "
-     "structure_ignores_free, structure_repulsion_only, unfold, "
-     "unfold_straighten, k_bend, "
-     "spring_range, "
-     "contact_stop, contact_stop_drift, home, "
-     "recruit_order, recruit_no_cross "
+     "wait_time, follow_timeout, closing_pull, closing_make_way, cutoff_band, "
+     "structure_ignores_free, structure_repulsion_only, unfold, unfold_straighten, k_bend, "
+     "spring_range, contact_stop, contact_stop_drift, home "
      "(did you mean 'k_att'?)", 2),
     ("straighten-without-unfold", exp(), RUN + ["--set", "motion.unfold_straighten=150"],
      E + "motion.unfold_straighten: found 150 with motion.unfold = false and motion.k_bend = "
      "0, expected motion.unfold = true and motion.k_bend > 0 (or unfold_straighten = 0)", 2),
+    ("moved-key", exp(extra='recruit_order = "outward"\n'), RUN,
+     E + "motion.recruit_order: found a key that moved, expected recruit.order (swarm-mj "
+     "migrate FILE.toml rewrites the file)", 2),
+    ("set-moved-key", exp(), RUN + ["--set", "motion.call_drift=0.1"],
+     E + "motion.call_drift: found a key that moved, expected recruit.call_drift (swarm-mj "
+     "migrate FILE.toml rewrites the file)", 2),
+    # ---- keys set where they do nothing (each key's needs, swarm_mj/config/sections)
+    ("drift-stop-without-contact-stop", exp(), RUN + ["--set", "motion.contact_stop_drift=false"],
+     E + "motion.contact_stop_drift: found false with motion.contact_stop = 0, expected "
+     "motion.contact_stop > 0 (or contact_stop_drift = true)", 2),
+    ("wait-in-beta", exp(), RUN + ["--set", "motion.wait_time=5"],
+     E + "motion.wait_time: found 5 with motion.search = \"beta\", expected motion.search = "
+     "\"alpha\" (or wait_time = 3)", 2),
+    ("travel-without-goal", exp(), RUN + ["--set", "locomotion.speed=0.1"],
+     E + "locomotion.speed: found 0.1 with locomotion.goal = [], expected locomotion.goal set "
+     "(or speed = 0.05)", 2),
+    ("carry-steering-the-goal", exp(), RUN + ["--set", "locomotion.goal=[1.0, 0.0]",
+                                              "--set", "locomotion.carry=0.2"],
+     E + "locomotion.carry: found 0.2 with locomotion.goal = [1, 0] and locomotion.steer = "
+     "\"goal\", expected locomotion.goal set and locomotion.steer = \"object\" (or carry = "
+     "0)", 2),
     ("set-bad-value", exp(), RUN + ["--set", "world.n_robots=many"],
      E + "world.n_robots: found 'many' (str), expected an integer", 2),
     ("set-through-value", exp(), RUN + ["--set", "world.n_robots.x=3"],
@@ -214,7 +227,8 @@ CASES = [
      "'wheeled') (see 'swarm-mj run --help')", 2),
     ("unknown-command", {}, ["fly"],
      "swarm-mj: error: argument command: invalid choice: 'fly' (choose from 'grow', 'model', "
-     "'run', 'sweep', 'report', 'bench', 'fingerprint', 'view') (see 'swarm-mj --help')", 2),
+     "'run', 'sweep', 'report', 'bench', 'fingerprint', 'view', 'migrate') (see 'swarm-mj "
+     "--help')", 2),
     # ---- sweep files and sweep arguments
     ("sweep-misspelt-key", sweep('seeds = "0-1"', 'seedz = "0-1"'), SWEEP,
      S + "sweep.seedz: found an unknown key, expected one of name, description, base, seeds, "
@@ -223,6 +237,9 @@ CASES = [
                                 '"motion.branch_side" = ["away", "alternate"]'), SWEEP,
      S + "sweep.grid: found the key 'motion.branch_side', which was removed (measured no "
      "better: docs/settling.md), expected none of it", 2),
+    ("sweep-moved-key", sweep('"medium.loss" = [0.0, 0.2]', '"motion.call_drift" = [0.0, 0.1]'),
+     SWEEP, S + "sweep.grid: found the key 'motion.call_drift', which moved, expected "
+     "recruit.call_drift (swarm-mj migrate FILE.toml rewrites the file)", 2),
     ("sweep-no-base", sweep('base = "exp.toml"', ""), SWEEP,
      S + "sweep.base: found nothing, expected an experiment file (or a list of them)", 2),
     ("sweep-missing-base", sweep('"exp.toml"', '"nope.toml"'), SWEEP,

@@ -98,24 +98,15 @@ def test_bad_toml_and_missing_file(tmp_path):
         load_experiment(tmp_path)  # a folder
 
 
-def test_every_key_is_documented():
-    from swarm_mj.config import SCHEMA
-
-    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
-    for section, keys in SCHEMA.items():
-        assert f"### [{section}]" in doc
-        for key in keys:
-            assert f"| `{key}` |" in doc, f"{section}.{key} is not in docs/experiments.md"
-
-
 def test_a_removed_key_or_value_is_refused_saying_so():
     from swarm_mj.config import SCHEMA
+    from swarm_mj.config.reference import key_reference_markdown
     from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES
 
-    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
+    doc = key_reference_markdown()
     for dotted, why in REMOVED.items():
         section, key = dotted.split(".")
-        assert key not in SCHEMA[section] and f"| `{key}` |" not in doc
+        assert key not in SCHEMA[section] and f"| `{dotted}` | removed ({why}) |" in doc
         assert _error({**BASE, section: {key: 1}}) == (
             f"exp.toml: {dotted}: found a key that was removed ({why}), expected none of it")
         with pytest.raises(UserError, match=f"^x.toml: {dotted}: found a key that was removed"):
@@ -158,9 +149,9 @@ def test_the_scaling_sweep_rows_get_their_profiles():
     creatures = [c for c in sweep.configs if c.genome.preset == "creature"]
     assert len(chains) == 5 and len(creatures) == 4
     for c in chains:
-        assert c.motion.recruit_no_cross and c.motion.home == "flock" and not c.motion.unfold
+        assert c.recruit.no_cross and c.motion.home == "flock" and not c.motion.unfold
         assert c.motion.spring_range and c.motion.k_bend == 2.0
     for c in creatures:
-        assert not c.motion.recruit_no_cross and c.motion.home == "recruiters"
+        assert not c.recruit.no_cross and c.motion.home == "recruiters"
         assert c.motion.unfold and c.motion.unfold_straighten == 300.0
-        assert c.motion.recruit_order == "outward" and c.motion.contact_stop == 0.015
+        assert c.recruit.order == "outward" and c.motion.contact_stop == 0.015

@@ -20,16 +20,13 @@ from typing import Any
 
 from swarm_mj.campaign.figures import new_figure
 from swarm_mj.campaign.stats import PointSummary, quartiles, summarise_rows
+from swarm_mj.config.schema import SCHEMA
 from swarm_mj.errors import UserError
 from swarm_mj.observe.style import SERIES
 
-#: Units of the keys a sweep commonly varies, for axis labels.
-UNITS = {"medium.loss": "probability", "medium.duplicate": "probability",
-         "medium.cutoff": "m", "medium.latency": "ticks", "motion.L_att": "m",
-         "motion.L_rep": "m", "motion.call_drift": "m/s", "motion.follow_timeout": "s",
-         "motion.speed_max": "m/s", "motion.search_speed": "m/s", "world.arena_size": "m",
-         "world.ir_range": "m", "world.control_period": "s", "stop.max_time": "s",
-         "faults.kill_time": "s", "repair.timeout": "s"}
+#: Units of the experiment keys, for axis labels (from the keys' fields).
+UNITS = {f"{section}.{name}": spec.unit for section, keys in SCHEMA.items()
+         for name, spec in keys.items() if spec.unit}
 
 
 def _key(values: Any) -> str:

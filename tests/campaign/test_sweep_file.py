@@ -70,10 +70,10 @@ zip_labels = ["paper", "drift"]
 [sweep.grid]
 "medium.loss" = [0.0, 0.1]
 [sweep.zip]
-"motion.call_drift" = [0.0, 0.1]
+"recruit.call_drift" = [0.0, 0.1]
 """))
     assert [p.label for p in sweep.points] == ["paper", "drift", "paper", "drift"]
-    assert sweep.keys == ["medium.loss", "zip_label", "motion.call_drift"]
+    assert sweep.keys == ["medium.loss", "zip_label", "recruit.call_drift"]
     assert sweep.manifest()["dimensions"][1]["labels"] == ["paper", "drift"]
 
 

@@ -25,15 +25,15 @@ class LocomotionSettings:
     """``[locomotion]``: every key but ``goal`` does something only when a goal is set.
     ``carry_turn`` is written in degrees and held in radians."""
 
-    goal: tuple = key((), "the goal [x, y] the finished structure travels to, m; [] = off "
+    goal: tuple = key((), "the goal [x, y] the finished structure travels to; [] = off "
                           "(move_creature, push_box)", kind="pair", low=-1e6, unit="m")
     leader: str = key("head", "the role whose robots sense the goal's direction",
                       needs=(GOAL,))
     start: str = key("complete", "when the goal is lit: complete = once the run is settled "
                                  "and still (the grown structure), always = from the start",
                      choices=("complete", "always"), needs=(GOAL,))
-    speed: float = key(0.05, "travel speed, m/s", low=0.0, high=1.0, needs=(GOAL,), unit="m/s")
-    duration: float = key(120.0, "the travel lasts at most this long, s", low=0.0,
+    speed: float = key(0.05, "travel speed", low=0.0, high=1.0, needs=(GOAL,), unit="m/s")
+    duration: float = key(120.0, "the travel lasts at most this long", low=0.0,
                           needs=(GOAL,), unit="s")
     travel: float = key(0.0, "success: the centroid travels this far towards the goal, m "
                              "(the run ends there; 0 = travel for the whole duration)",
@@ -44,10 +44,10 @@ class LocomotionSettings:
                              "(they sense its position as they sense the goal)",
                      choices=("goal", "object"), needs=(GOAL,))
     arrive_radius: float = key(0.0, "a leader closer than this to the goal senses no "
-                                    "heading, m", low=0.0, needs=(GOAL,), unit="m")
+                                    "heading", low=0.0, needs=(GOAL,), unit="m")
     carry: float = key(0.0, "a pushing leader closer than this to the object's centre keeps "
                             "pushing on any side of it and heads straight from the object "
-                            "to the goal, m (0 = off; push_box)", low=0.0, high=10.0,
+                            "to the goal (0 = off; push_box)", low=0.0, high=10.0,
                        needs=(GOAL, OBJECT), unit="m")
     carry_turn: float = key(0.0, "a carrying leader's heading turns from the object-to-goal "
                                  "direction towards its aim beyond the object by at most "
@@ -55,7 +55,7 @@ class LocomotionSettings:
                             unit="deg", needs=(GOAL, OBJECT, Need("locomotion.carry", ">", 0.0)))
     approach: float = key(0.0, "a pushing leader aims at the point of the object-to-goal "
                                "line this far ahead of the point nearest to it (no farther "
-                               "than its aim beyond the object), m (0 = off: it aims beyond "
+                               "than its aim beyond the object; 0 = off: it aims beyond "
                                "the object; push_box)", low=0.0, high=10.0,
                           needs=(GOAL, OBJECT), unit="m")
     square: float = key(0.0, "a leader (steer object: a pushing leader) turns the structure "

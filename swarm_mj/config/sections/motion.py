@@ -25,17 +25,17 @@ class MotionSettings:
                               "beta = those the connected-component flag did not reach",
                       choices=("alpha", "beta"))
     k_att: float = key(0.6, "attraction stiffness between linked robots", low=0.0)
-    L_att: float = key(0.11, "attraction free length, m", low=0.0, unit="m")
+    L_att: float = key(0.11, "attraction free length", low=0.0, unit="m")
     k_rep: float = key(0.42, "repulsion stiffness", low=0.0)
-    L_rep: float = key(0.324, "repulsion free length, m", low=0.0, unit="m")
-    gain: float = key(2.0, "G: commanded speed = G * k * extension, 1/s", low=0.0, unit="1/s")
-    speed_max: float = key(0.15, "commanded speed cap, m/s", low=0.0, unit="m/s")
-    deadband: float = key(0.01, "commanded speeds below this stop, m/s", low=0.0, unit="m/s")
-    turn_gain: float = key(3.0, "yaw rate per heading error, 1/s", low=0.0, unit="1/s")
-    search_speed: float = key(0.1, "speed of homing and following, m/s", low=0.0, unit="m/s")
-    follow_distance: float = key(0.02, "kept to the obstacle a searching robot follows, m",
+    L_rep: float = key(0.324, "repulsion free length", low=0.0, unit="m")
+    gain: float = key(2.0, "G: commanded speed = G * k * extension", low=0.0, unit="1/s")
+    speed_max: float = key(0.15, "commanded speed cap", low=0.0, unit="m/s")
+    deadband: float = key(0.01, "commanded speeds below this stop", low=0.0, unit="m/s")
+    turn_gain: float = key(3.0, "yaw rate per heading error", low=0.0, unit="1/s")
+    search_speed: float = key(0.1, "speed of homing and following", low=0.0, unit="m/s")
+    follow_distance: float = key(0.02, "kept to the obstacle a searching robot follows",
                                  low=0.0, unit="m")
-    wait_time: float = key(3.0, "alpha: stand still after a link request, s", low=0.0,
+    wait_time: float = key(3.0, "alpha: stand still after a link request", low=0.0,
                            needs=ALPHA, unit="s")
     follow_timeout: float = key(
         20.0, "a searching robot that has followed obstacles this long without a request "
@@ -50,11 +50,11 @@ class MotionSettings:
         choices=("off", "structure", "partners"))
     closing_make_way: float = key(
         0.0, "closing links: a robot standing between two closing partners (inside the "
-             "circle on them) drifts off their line at this speed, m/s (0 = off); "
+             "circle on them) drifts off their line at this speed (0 = off); "
              "morph_ring and morph_ladder use it (ring 20/20 at 0.3, 15/20 with the pull "
              "alone; docs/genome.md)", low=0.0, unit="m/s")
     cutoff_band: float = key(
-        0.0, "springs that are not links fade to zero over this band below D, m (0 = cut "
+        0.0, "springs that are not links fade to zero over this band below D (0 = cut "
              "at D); fig4_creature uses 0.1 to come to rest on wheels, and the settling "
              "profiles", low=0.0, unit="m")
     structure_ignores_free: bool = key(
@@ -79,7 +79,7 @@ class MotionSettings:
         False, "springs act between every pair closer than D, not only over connections; "
                "the settling profiles")
     contact_stop: float = key(
-        0.0, "springs do not push towards an IR reading closer than this, m (0 = off); "
+        0.0, "springs do not push towards an IR reading closer than this (0 = off); "
              "settling-large uses 0.015", low=0.0, high=0.05, unit="m")
     contact_stop_drift: bool = key(
         True, "contact_stop also holds back the drifts (call drift, ...); false = springs "
@@ -104,7 +104,7 @@ class RecruitSettings:
                "of its connections; the settling profile (chains of 100: crossings in 10 "
                "of 20 seeds without it)")
     call_drift: float = key(
-        0.0, "beta: free robots drift towards recruiters' calls at this speed, m/s (0 = "
+        0.0, "beta: free robots drift towards recruiters' calls at this speed (0 = "
              "off); every beta experiment uses 0.1 (sweeps/ablation.toml: the beta "
              "scenarios 20/20 with it, 15-18/20 without)", low=0.0, unit="m/s")
     call_guidance: bool = key(

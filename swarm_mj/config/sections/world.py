@@ -38,21 +38,21 @@ class WorldSettings:
     fidelity: str = key("planar", "robot model: planar (a driven disc) or wheeled (two "
                                   "wheels on a floor with friction)",
                         choices=("planar", "wheeled"))
-    arena_size: tuple = key((1.7, 1.8), "arena interior (width, height), m", kind="pair",
+    arena_size: tuple = key((1.7, 1.8), "arena interior (width, height)", kind="pair",
                             low=0.2, unit="m")
     walls: bool = key(True, "surround the arena with walls")
-    placement_size: tuple = key((), "initial placement region (w, h), m; [] = whole arena",
+    placement_size: tuple = key((), "initial placement region (w, h); [] = whole arena",
                                 kind="pair", low=0.05, unit="m")
     obstacles: tuple = key((), "list of {kind, pos, size|radius} tables", kind="obstacles")
-    ir_range: float = key(0.05, "IR sensor range, m", low=0.005, high=1.0, unit="m")
-    control_period: float = key(0.1, "controller tick, s", low=0.01, high=1.0, unit="s")
+    ir_range: float = key(0.05, "IR sensor range", low=0.005, high=1.0, unit="m")
+    control_period: float = key(0.1, "controller tick", low=0.01, high=1.0, unit="s")
 
 
 @dataclass(frozen=True, kw_only=True)
 class MediumSettings:
     """``[medium]``: the radio between connected robots."""
 
-    cutoff: float = key(0.432, "D: connections longer than this are cut, m", low=0.01, unit="m")
+    cutoff: float = key(0.432, "D: connections longer than this are cut", low=0.01, unit="m")
     loss: float = key(0.0, "probability a message is dropped", low=0.0, high=0.99,
                       unit="probability")
     latency: int = key(0, "extra delivery delay, control ticks", low=0, high=100, unit="ticks")
@@ -65,8 +65,8 @@ class StopSettings:
     """``[stop]``: when a trial ends."""
 
     max_time: float = key(600.0, "time limit, simulated s", low=0.0, unit="s")
-    speed_threshold: float = key(0.005, "a robot slower than this is still, m/s", low=0.0,
+    speed_threshold: float = key(0.005, "a robot slower than this is still", low=0.0,
                                  unit="m/s")
-    hold_time: float = key(2.0, "every robot still for this long: stop, s", low=0.0, unit="s")
+    hold_time: float = key(2.0, "every robot still for this long: stop", low=0.0, unit="s")
     local_hold_time: float = key(1.0, "robot-local stop: a robot whose view did not change "
-                                      "this long is done, s", low=0.0, unit="s")
+                                      "this long is done", low=0.0, unit="s")
