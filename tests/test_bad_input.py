@@ -203,6 +203,10 @@ CASES = [
     ("wait-in-beta", exp(), RUN + ["--set", "motion.wait_time=5"],
      E + "motion.wait_time: found 5 with motion.search = \"beta\", expected motion.search = "
      "\"alpha\" (or wait_time = 3)", 2),
+    ("make-way-without-loops", exp(), RUN + ["--set", "motion.closing_make_way=0.3"],
+     E + "motion.closing_make_way: found 0.3 with the genome 'creature', which closes no "
+     "loop, expected a genome with closing ports (closing = {{...}}), or closing_make_way = "
+     "0.0", 2),
     ("travel-without-goal", exp(), RUN + ["--set", "locomotion.speed=0.1"],
      E + "locomotion.speed: found 0.1 with locomotion.goal = [], expected locomotion.goal set "
      "(or speed = 0.05)", 2),

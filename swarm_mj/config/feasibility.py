@@ -8,7 +8,9 @@
   robots than the flock has: it can never be complete;
 * a spring rest length ``motion.L_att`` or ``motion.L_rep`` shorter than a robot's
   diameter: the spring would push two robots into each other for ever (they can never
-  reach it), and a flock at rest could not exist.
+  reach it), and a flock at rest could not exist;
+* the closing-link motion (``motion.closing_pull``, ``motion.closing_make_way``) with a
+  genome that closes no loop: it would do nothing.
 """
 
 from __future__ import annotations
@@ -61,10 +63,27 @@ def check_feasible(cfg) -> None:
         raise UserError(src, "world.n_robots", f"{cfg.world.n_robots} robots for a target "
                         f"structure of {size}", f"at least {size} robots")
     check_locomotion(cfg, genome)
+    check_closing(cfg, genome)
     if cfg.objects.items:
         from swarm_mj.world.object_specs import check_placement
 
         check_placement(src, cfg.objects.items, cfg.world.arena_size, cfg.world.obstacles)
+
+
+def check_closing(cfg, genome) -> None:
+    """``motion.closing_pull`` and ``motion.closing_make_way`` act on the closing links of
+    a genome that closes loops (``closing = {...}``); with any other genome they do nothing."""
+    if genome.closing:
+        return
+    mo = cfg.motion
+    for key, value, default in (("closing_pull", mo.closing_pull, "off"),
+                                ("closing_make_way", mo.closing_make_way, 0.0)):
+        if value != default:
+            shown = repr(value) if isinstance(value, str) else f"{value:g}"
+            raise UserError(cfg.source, f"motion.{key}",
+                            f"{shown} with the genome {genome.name!r}, which closes no loop",
+                            "a genome with closing ports (closing = {...}), or "
+                            f"{key} = {default!r}")
 
 
 def check_locomotion(cfg, genome) -> None:
