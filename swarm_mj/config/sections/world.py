@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from swarm_mj.config.fields import REQUIRED, key
 from swarm_mj.config.profiles import PROFILES
+from swarm_mj.world.config import FIDELITIES  # no MuJoCo
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -37,7 +38,7 @@ class WorldSettings:
     n_robots: int = key(REQUIRED, "flock size N", kind="int", low=1, high=100_000)
     fidelity: str = key("planar", "robot model: planar (a driven disc) or wheeled (two "
                                   "wheels on a floor with friction)",
-                        choices=("planar", "wheeled"))
+                        choices=FIDELITIES)
     arena_size: tuple = key((1.7, 1.8), "arena interior (width, height)", kind="pair",
                             low=0.2, unit="m")
     walls: bool = key(True, "surround the arena with walls")
