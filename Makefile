@@ -9,7 +9,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 EXPERIMENT ?= experiments/fig4_creature.toml
 
-.PHONY: run test lint bench fingerprint paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
+.PHONY: run test docs lint bench fingerprint paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
 
 $(STAMP): pyproject.toml scripts/install-render-deps.sh
 	bash scripts/install-render-deps.sh
@@ -23,7 +23,14 @@ run: $(STAMP)
 	$(VENV)/bin/swarm-mj run $(EXPERIMENT) --out runs/$(notdir $(basename $(EXPERIMENT))) \
 	  --rerun save --video runs/$(notdir $(basename $(EXPERIMENT)))/video.mp4
 
+# The manual (mkdocs.yml): built offline into site/, warnings as errors, so a broken link or
+# a stale reference fails `make test` too
+MKDOCS := NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true $(VENV)/bin/mkdocs
+docs: $(STAMP)
+	$(MKDOCS) build --strict
+
 test: $(STAMP)
+	$(MKDOCS) build --strict --quiet
 	$(VENV)/bin/python -m pytest
 
 lint: $(STAMP)
