@@ -131,6 +131,11 @@ def table_lines(manifest: dict, summaries: list[tuple[dict, PointSummary]],
     return lines
 
 
+def count(n: int, one: str, many: str | None = None) -> str:
+    """``n`` and its noun, singular for 1: ``count(1, "grid point")`` is "1 grid point"."""
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
 def _axis_label(keys: list[str]) -> str:
     return " + ".join(f"{k} ({UNITS[k]})" if k in UNITS else k for k in keys)
 
@@ -225,7 +230,7 @@ def plot_times(manifest: dict, rows: list[dict], path: Path) -> None:
     times = [t for d in data for t in d if t > 0]
     if times and max(times) > 20 * min(times):  # times over orders of magnitude
         ax.set_yscale("log")
-    ax.set_ylabel("t_complete_s (s)")
+    ax.set_ylabel("time to the target structure, t_complete_s (simulated s)")
     ax.set_title(f"{manifest['name']}: time to the target structure (trials that reached it)")
     fig.savefig(path)
     plt.close(fig)
@@ -288,9 +293,10 @@ def build_report(folder: Path) -> Path:
     lines = [
         f"# Campaign {manifest['name']}", "",
         manifest.get("description") or "", "",
-        f"Sweep file `{manifest['source']}`; {len(manifest['points'])} grid points x "
-        f"{len(seeds)} seeds ({_seed_text(seeds)}) = {len(manifest['points']) * len(seeds)} "
-        f"trials; {total} with results, {ok} successes."
+        f"Sweep file `{manifest['source']}`; {count(len(manifest['points']), 'grid point')}"
+        f" x {count(len(seeds), 'seed')} ({_seed_text(seeds)}) = "
+        f"{count(len(manifest['points']) * len(seeds), 'trial')}; {total} with results, "
+        f"{count(ok, 'success', 'successes')}."
         + (f" Overrides on every trial: {', '.join(manifest['overrides'])}."
            if manifest["overrides"] else ""),
         "",

@@ -34,6 +34,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=main)
 
 
+def real_time_factor(sim_s: float, wall_s: float) -> str:
+    """Simulated over wall time as text: two significant digits below 10 (16.4 s in 32.4 s
+    is ``0.51``, not ``1``), whole numbers above."""
+    ratio = sim_s / max(wall_s, 1e-9)
+    return f"{ratio:.2g}" if ratio < 10 else f"{ratio:.0f}"
+
+
 def summary_lines(m: dict) -> list[str]:
     """A short human summary of a metrics dict."""
     def t(value):
@@ -44,7 +51,7 @@ def summary_lines(m: dict) -> list[str]:
         f"{m['phenotype']}, {'stopped by the stop rule' if m['completed'] else 'time limit'}",
         f"  complete at {t(m['t_complete_s'])}, at rest at {t(m['t_equilibrium_s'])}, "
         f"simulated {m['sim_time_s']:.1f} s in {m['wall_time_s']:.1f} s wall "
-        f"(x{m['sim_time_s'] / max(m['wall_time_s'], 1e-9):.0f} real time)",
+        f"({real_time_factor(m['sim_time_s'], m['wall_time_s'])} x real time)",
         f"  {len(m['links'])} links: "
         + " ".join(f"{ln['parent']}-{ln['port']}->{ln['child']}" for ln in m["links"]),
     ]

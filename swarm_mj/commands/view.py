@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -41,12 +42,29 @@ NO_VULKAN = (
     "without a GPU apt-get install mesa-vulkan-drivers (software Vulkan); or open the "
     "recording in rerun's web viewer: rerun --web-viewer --bind 127.0.0.1 FILE.rrd"
 )
+#: What rerun's log says when it fails for a known reason (a regular expression, searched
+#: line by line in the lines that :data:`ROUTINE` does not match) -> the advice.
 RERUN_FAILED = {
-    "R32Float": "rerun fell back to OpenGL, which cannot draw its views: apt-get install "
-                "mesa-vulkan-drivers",
-    "Composite": "the X server lacks what rerun's window needs: start Xvfb with "
-                 "-extension Composite",
+    r"R32Float": "rerun fell back to OpenGL, which cannot draw its views: apt-get install "
+                 "mesa-vulkan-drivers",
+    r"(?i)\bx?composite\b": "rerun's window failed on the X server's Composite extension: "
+                            "start Xvfb with -extension Composite (which turns it off)",
 }
+#: Lines rerun prints on every start, whether it then fails or not: wgpu's notice that the
+#: surface's ``CompositeAlphaMode`` falls back to another. They say nothing about the cause.
+ROUTINE = re.compile(r"CompositeAlphaMode|alpha mode", re.IGNORECASE)
+
+
+def rerun_failure(returncode: int, log: str) -> str:
+    """The one-line message for a rerun that exited with ``returncode`` and wrote ``log``:
+    the advice of the first :data:`RERUN_FAILED` pattern found in a line that is not
+    routine, else the log's last such line."""
+    lines = [ln.strip() for ln in log.splitlines() if ln.strip() and not ROUTINE.search(ln)]
+    for pattern, advice in RERUN_FAILED.items():
+        if any(re.search(pattern, ln) for ln in lines):
+            return f"rerun exited with code {returncode}: {advice}"
+    last = lines[-1] if lines else "(no message)"
+    return f"rerun exited with code {returncode}: {last[-300:]}"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -144,11 +162,26 @@ def open_rerun(rrd: Path) -> int:
             return 0
         log.seek(0)
         text = log.read()
-    for needle, advice in RERUN_FAILED.items():
-        if needle in text:
-            raise RunError(f"rerun exited with code {res.returncode}: {advice}")
-    last = next((ln.strip() for ln in reversed(text.splitlines()) if ln.strip()), "")
-    raise RunError(f"rerun exited with code {res.returncode}: {last[-300:]}")
+    raise RunError(rerun_failure(res.returncode, text))
+
+
+#: The viewer window's width / height assumed when framing (GLFW opens it at 2/3 of the
+#: screen's size, so at the screen's aspect; 16:10 and 16:9 screens are both wider).
+VIEW_ASPECT = 1.5
+VIEW_MARGIN = 1.1  # the arena fills 1 / VIEW_MARGIN of the window's height or width
+
+
+def arena_camera(arena_size, fovy_deg: float, aspect: float = VIEW_ASPECT):
+    """MuJoCo viewer camera ``(lookat (3,) m, distance m, elevation deg, azimuth deg)``
+    that frames an arena of ``arena_size`` (width, height) m centred on the origin, seen
+    from above (elevation -85 degrees, +y up the window) by a camera of vertical field of
+    view ``fovy_deg`` in a window ``aspect`` times as wide as high."""
+    import math
+
+    w, h = (float(v) for v in arena_size)
+    half = max(h / 2.0, w / 2.0 / aspect) * VIEW_MARGIN  # what the height must show, m
+    distance = half / math.tan(math.radians(fovy_deg) / 2.0)
+    return (0.0, 0.0, 0.0), distance, -85.0, 90.0
 
 
 def open_mujoco(args: argparse.Namespace) -> int:
@@ -176,18 +209,20 @@ def open_mujoco(args: argparse.Namespace) -> int:
     model, data = trial.world.visual()
     model.light_diffuse[:] = model.light_diffuse * LIGHT_SCALE  # the floor stays grey,
     model.vis.headlight.diffuse[:] = model.vis.headlight.diffuse * LIGHT_SCALE  # not white
-    try:
-        viewer = mujoco.viewer.launch_passive(model, data)
+    try:  # without the side panels: the window is the arena's
+        viewer = mujoco.viewer.launch_passive(model, data, show_left_ui=False,
+                                              show_right_ui=False)
     except Exception as err:  # no GLFW window: driver or display problem
         raise RunError(f"MuJoCo's viewer could not open a window ({type(err).__name__}: "
                        f"{err}); on a machine without a GPU apt-get install "
                        "libgl1-mesa-dri libglx-mesa0") from err
-    with viewer.lock():  # above the arena, tilted, the whole arena in view
-        span = max(float(v) for v in scene.arena_size)
-        viewer.cam.lookat[:] = (0.0, -0.1 * span, 0.0)
-        viewer.cam.distance = 1.5 * span
-        viewer.cam.elevation = -65.0
-        viewer.cam.azimuth = 90.0
+    with viewer.lock():  # above the arena, nearly straight down, the whole arena framed
+        lookat, distance, elevation, azimuth = arena_camera(
+            scene.arena_size, float(model.vis.global_.fovy))
+        viewer.cam.lookat[:] = lookat
+        viewer.cam.distance = distance
+        viewer.cam.elevation = elevation
+        viewer.cam.azimuth = azimuth
     max_time = float(cfg.stop.max_time)
     with viewer:
         while viewer.is_running():
