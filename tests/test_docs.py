@@ -103,3 +103,25 @@ def test_every_metrics_field_of_a_run_is_documented(tmp_path):
     assert "centroid_travel_m" in metrics and "killed" in metrics
     assert [k for k in metrics if not documented(k)] == []
     assert [k for k in metrics["shape"] if k not in SHAPE_FIELDS] == []
+
+
+def test_readme_links_resolve(site):
+    """Every relative link of README.md names a file of the repository; a link into the
+    manual with an anchor names a heading that the built page has."""
+    import re
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    links = re.findall(r"\]\(([^)\s]+)\)", text)
+    assert links
+    for link in links:
+        if "://" in link:
+            continue
+        path, _, anchor = link.partition("#")
+        assert (ROOT / path).exists(), link
+        if anchor and path.startswith("docs/") and path.endswith(".md"):
+            html = (site / path[len("docs/"):-3]).with_suffix(".html").read_text("utf-8")
+            assert f'id="{anchor}"' in html, link
+
+
+def test_readme_is_short():
+    assert len((ROOT / "README.md").read_text(encoding="utf-8").splitlines()) <= 150
