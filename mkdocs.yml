@@ -36,6 +36,9 @@ markdown_extensions:
   - pymdownx.superfences
   - pymdownx.details
 
+hooks:
+  - scripts/docs_hooks.py   # Sphinx roles in docstrings shown as plain code
+
 plugins:
   - search
   - gen-files:
