@@ -99,20 +99,25 @@ def test_bad_toml_and_missing_file(tmp_path):
 
 
 def test_every_key_is_documented():
+    """The manual's key reference is generated (swarm_mj.config.reference; tests/test_docs.py
+    checks the built page against it): every key has its row and a meaning."""
     from swarm_mj.config import SCHEMA
+    from swarm_mj.config.reference import key_reference_markdown
 
-    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
+    doc = key_reference_markdown()
     for section, keys in SCHEMA.items():
-        assert f"### [{section}]" in doc
-        for key in keys:
-            assert f"| `{key}` |" in doc, f"{section}.{key} is not in docs/experiments.md"
+        assert f"## [{section}]" in doc
+        for key, spec in keys.items():
+            assert f"| `{key}` |" in doc, f"{section}.{key} is not in the key reference"
+            assert spec.doc, f"{section}.{key} has no doc"
 
 
 def test_a_removed_key_or_value_is_refused_saying_so():
     from swarm_mj.config import SCHEMA
+    from swarm_mj.config.reference import key_reference_markdown
     from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES
 
-    doc = (Path(__file__).parents[1] / "docs" / "experiments.md").read_text()
+    doc = key_reference_markdown()
     for dotted, why in REMOVED.items():
         section, key = dotted.split(".")
         assert key not in SCHEMA[section] and f"| `{key}` |" not in doc
