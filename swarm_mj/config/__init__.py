@@ -37,6 +37,7 @@ from typing import Any
 from swarm_mj.config.profiles import expand_profile
 from swarm_mj.config.schema import REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
+from swarm_mj.plugins.spec import controller_section
 
 
 @dataclass(frozen=True)
@@ -175,7 +176,7 @@ def check_not_removed(source: str, dotted: str) -> None:
 def validate(data: dict, source: str) -> ExperimentConfig:
     """Validate a nested dict (as read from TOML) against :data:`SCHEMA`, its
     ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`)."""
-    data = expand_profile(data)
+    data, controller = controller_section(expand_profile(data), source)  # swarm_mj.plugins
     raw: dict[str, dict[str, Any]] = {}
     for section in data:
         if section not in SCHEMA:
@@ -210,7 +211,8 @@ def validate(data: dict, source: str) -> ExperimentConfig:
                         f"{mo['unfold_straighten']:g} with motion.unfold = "
                         f"{str(mo['unfold']).lower()} and motion.k_bend = {mo['k_bend']:g}",
                         "motion.unfold = true and motion.k_bend > 0 (or unfold_straighten = 0)")
-    return ExperimentConfig(source=source, raw=raw)
+    return ExperimentConfig(source=source, raw=raw | ({"controller": controller} if controller
+                                                      else {}))
 
 
 def _parse_override(text: str) -> tuple[list[str], Any]:

@@ -102,10 +102,16 @@ def stages(trial) -> list:
 
     cfg, g = trial.cfg, trial.growth
     radio = Radio(g, trial.n)
+    grow = GrowthStep(g, trial.genome, trial.target)
+    if "controller" in cfg.raw:  # a [controller] plugin replaces springs and search
+        from swarm_mj.sim.plugin_stage import plugin_motion
+
+        motion = plugin_motion(trial, grow)
+    else:
+        motion = Motion(cfg.motion, cfg.medium.cutoff, trial.genome, g, radio, trial.camera,
+                        trial.controller, trial.sensor_noise)
     return [Sense(trial.world, trial.camera, trial.sensor_noise),
-            Neighbourhood(cfg.medium.cutoff), GrowthStep(g, trial.genome, trial.target), radio,
-            Motion(cfg.motion, cfg.medium.cutoff, trial.genome, g, radio, trial.camera,
-                   trial.controller, trial.sensor_noise),
+            Neighbourhood(cfg.medium.cutoff), grow, radio, motion,
             Actuate(trial.world), LocalStopStage(trial.local_stop, g, trial.world)]
 
 
