@@ -344,8 +344,9 @@ def sweep(experiment, seeds: Iterable[int], grid: Mapping[str, Sequence] | None 
             folder = tmp.name
         path = Path(folder) / "experiment.toml"
         path.parent.mkdir(parents=True, exist_ok=True)
-        raw = json.loads(json.dumps(cfg.raw))
-        if raw["genome"]["path"]:  # relative to the experiment's file: made absolute
+        given = experiment if isinstance(experiment, Mapping) else cfg.raw  # as written
+        raw = json.loads(json.dumps(given))
+        if raw.get("genome", {}).get("path"):  # relative to the experiment: made absolute
             raw["genome"]["path"] = cfg.genome_ref()
         path.write_text(to_toml(raw), encoding="utf-8")
     grid = dict(grid or {})
