@@ -9,7 +9,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 EXPERIMENT ?= experiments/fig4_creature.toml
 
-.PHONY: run test lint bench fingerprint paper-check campaigns resilience-check screenshots morph-check scaling-check move-check clean-venv
+.PHONY: run test lint bench fingerprint paper-check campaigns resilience-check screenshots morph-check scaling-check move-check controllers-check clean-venv
 
 $(STAMP): pyproject.toml scripts/install-render-deps.sh
 	bash scripts/install-render-deps.sh
@@ -102,3 +102,9 @@ screenshots: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# The example controller plugins (swarm_mj/plugins/), 20 seeds each, against their
+# thresholds (swarm_mj/plugins/checks.py; docs/controllers.md); SEEDS=100-119 for others
+SEEDS ?= 0-19
+controllers-check: $(STAMP)
+	$(VENV)/bin/python scripts/controllers_check.py --seeds $(SEEDS)
