@@ -15,10 +15,11 @@ from swarm_mj.plugins.checks import EXPERIMENTS, check
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", default="0-19")
-    p.add_argument("names", nargs="*", default=list(EXPERIMENTS), choices=list(EXPERIMENTS))
+    p.add_argument("names", nargs="*", choices=[[], *EXPERIMENTS], default=[],
+                   help="which examples (default all)")
     args = p.parse_args()
     seeds = parse_seeds(args.seeds)
-    ok = [check(name, seeds) for name in args.names]
+    ok = [check(name, seeds) for name in args.names or EXPERIMENTS]
     return 0 if all(ok) else 1
 
 
