@@ -248,7 +248,42 @@ def bench_model(args: argparse.Namespace):
 
 
 #: The benchmarks, in the order they print: (name, function).
-BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir), ("model", bench_model)]
+def bench_envs(args: argparse.Namespace) -> list[str]:
+    """Learning environments (:mod:`swarm_mj.envs`): PettingZoo ParallelEnv steps per
+    second (one step = one control period of every robot, random wheel speeds), on the
+    aggregation task at 20 and 100 robots (the arena keeps the 20-robot density)."""
+    import numpy as np
+
+    try:
+        from swarm_mj.envs import parallel_env
+    except ImportError:
+        return ["learning environments: not installed (pip install -e '.[envs]')"]
+    lines = ["learning environments (PettingZoo ParallelEnv, aggregation task, planar):",
+             f"  {'N':>5} {'reset s':>8} {'env steps/s':>12} {'robot-steps/s':>14}"]
+    for n in (20, 100):
+        side = 3.0 * math.sqrt(n / 20)
+        t0 = time.perf_counter()
+        env = parallel_env(None, "aggregation", world__n_robots=n,
+                           world__arena_size=[side, side],
+                           world__placement_size=[side - 0.4, side - 0.4],
+                           stop__max_time=1e6)
+        env.reset(seed=0)
+        reset = time.perf_counter() - t0
+        rng = np.random.default_rng(0)
+        steps = 100
+        actions = [{a: rng.uniform(-5, 5, 2).astype(np.float32) for a in env.agents}
+                   for _ in range(steps)]
+        env.step(actions[0])  # warm-up
+        t0 = time.perf_counter()
+        for act in actions:
+            env.step(act)
+        wall = time.perf_counter() - t0
+        lines.append(f"  {n:5d} {reset:8.2f} {steps / wall:12.1f} {n * steps / wall:14.0f}")
+    return lines
+
+
+BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir), ("model", bench_model),
+              ("envs", bench_envs)]
 
 
 def _int_list(text: str) -> list[int]:
