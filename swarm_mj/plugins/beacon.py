@@ -3,7 +3,8 @@
 The leader (``leader`` id) drives a slow circle and sends hop count 0 to its connections
 every tick; every other robot keeps the lowest hop count it heard in the last
 ``memory`` s (and who sent it), sends that count + 1 on, and drives towards that sender
-while it is farther than ``follow`` m (backing off from connections closer than ``keep``).
+while it is farther than ``follow`` m (backing off from connections closer than ``keep``);
+a robot without a guide among its connections closes in on their centroid.
 Messages go over the radio medium, with its loss and latency. Measure: the share of the
 robots within ``make controllers-check``'s radius of the leader at the end."""
 
@@ -23,7 +24,7 @@ class Beacon(Plugin):
         leader_speed: float = 0.03  # m/s
         leader_turn: float = 0.03  # rad/s: the leader's circle (radius 1 m)
         speed: float = 0.1  # m/s, the followers' top speed
-        follow: float = 0.25  # m: a follower closes in on its guide to this distance
+        follow: float = 0.2  # m: a follower closes in on its guide to this distance
         keep: float = 0.16  # m: and backs off from connections closer than this
         memory: float = 1.0  # s: how long a heard hop count is kept
         turn_gain: float = 3.0  # rad/s per rad of bearing
@@ -46,6 +47,8 @@ class Beacon(Plugin):
         at = np.flatnonzero(view.nbr_id == self.guide)
         if len(at) and d[at[0]] > p.follow:
             aim, forward = view.rel[at[0]], p.speed
+        elif not len(at) and len(d) and d.min() > p.follow:  # no guide: keep with the flock
+            aim, forward = view.rel.mean(axis=0), p.speed
         close = d < p.keep
         if close.any():  # too close to a connection: back away from it
             aim = -view.rel[close].sum(axis=0)
