@@ -19,7 +19,10 @@ def __getattr__(name: str):
     """``swarm_mj.load`` etc.: :mod:`swarm_mj.api`, imported on first use (so that
     ``import swarm_mj`` stays cheap)."""
     if name in _API:
-        from swarm_mj import api
+        # by name, not an import statement: the API sits on top of the whole package
+        # (whose modules import ``swarm_mj`` for its constants), and this package's
+        # __init__ has finished long before anyone asks for ``swarm_mj.load``
+        import importlib
 
-        return getattr(api, name)
+        return getattr(importlib.import_module("swarm_mj.api"), name)
     raise AttributeError(f"module 'swarm_mj' has no attribute {name!r}")

@@ -7,6 +7,7 @@
     beacon       example: a leader's beacon flooded over the radio, the flock follows it
 
 A plugin is a class with ``step(view) -> (wheels, messages)``; docs/controllers.md says
-how to write one. This package imports nothing of the simulator (it is what the
-simulator's plugin stage, :mod:`swarm_mj.sim.plugin_stage`, calls).
+how to write one. The interface (``spec``, ``base``) and the examples import nothing of
+the simulator (its plugin stage, :mod:`swarm_mj.sim.plugin_stage`, calls them);
+``checks`` runs trials.
 """

@@ -61,3 +61,16 @@ def test_a_failing_plugin_is_one_clear_error(plugin_module, how, what):
     assert what in str(err.value) and "\n" not in str(err.value)
     metrics = sm.run(exp, 0)  # a trial: its metrics say so
     assert metrics["error"] == str(err.value)
+
+
+@pytest.mark.parametrize("settings", [
+    {"faults.kill_time": 0.5, "faults.kill_count": 2, "faults.kill_from": "any",
+     "faults.stall_time": 0.5, "faults.stall_count": 1, "faults.mute_time": 0.5,
+     "faults.mute_count": 1},
+    {"world.fidelity": "wheeled"},
+    {"tracking.position_sigma": 0.01, "noise.wheel_sigma": 0.1, "medium.latency": 2},
+])
+def test_plugins_run_with_faults_noise_and_both_fidelities(plugin_module, settings):
+    exp = experiment(f"{plugin_module}:Spinner", max_time=1.5)
+    metrics = sm.run(exp, 0, settings)
+    assert "error" not in metrics and metrics["sim_time_s"] == pytest.approx(1.5)
