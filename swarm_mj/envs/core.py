@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.envs.driver import DRIVER
 
 
@@ -83,7 +84,7 @@ class Flock:
         w, n, k = self.sim.trial.world, self.n, self.k
         poses = self.sim.poses
         xy, yaw = poses[:, :2], poses[:, 2]
-        c, s = np.cos(yaw), np.sin(yaw)
+        c, s = fpmath.cos(yaw), fpmath.sin(yaw)
 
         def frame(v):  # (N, ..., 2) world vectors in each robot's frame
             cc, ss = c.reshape(-1, *([1] * (v.ndim - 2))), s.reshape(-1, *([1] * (v.ndim - 2)))

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.plugins.base import Plugin
 
 
@@ -33,12 +34,12 @@ class Aggregation(Plugin):
         else:  # alone: wander, away from what the IR sees
             if self.rng.random() < 0.02:
                 self.heading = self.rng.uniform(-np.pi, np.pi)
-            aim = np.array([np.cos(self.heading), np.sin(self.heading)])
+            aim = np.array([fpmath.cos(self.heading), fpmath.sin(self.heading)])
             forward = p.speed
-        bearing = np.arctan2(aim[1], aim[0])
+        bearing = fpmath.arctan2(aim[1], aim[0])
         blocked = view.ir < self.spec.ir_range * 0.999
         if blocked.any() and not len(view.rel):
-            bearing = -np.sign(np.sin(self.spec.ir_angles[blocked].mean()) or 1.0) * np.pi / 2
+            bearing = -np.sign(fpmath.sin(self.spec.ir_angles[blocked].mean()) or 1.0) * np.pi / 2
         if abs(bearing) > np.pi / 2:
             forward = 0.0
         return self.drive(forward, p.turn_gain * bearing), ()

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.plugins.base import Plugin
 
 
@@ -55,5 +56,5 @@ class Beacon(Plugin):
             forward = p.speed * 0.5
         if not forward:
             return np.zeros(2), out
-        bearing = float(np.arctan2(aim[1], aim[0]))
-        return self.drive(forward * max(0.0, np.cos(bearing)), p.turn_gain * bearing), out
+        bearing = float(fpmath.arctan2(aim[1], aim[0]))
+        return self.drive(forward * max(0.0, fpmath.cos(bearing)), p.turn_gain * bearing), out

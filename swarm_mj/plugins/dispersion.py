@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.plugins.base import Plugin
 
 
@@ -26,10 +27,11 @@ class Dispersion(Plugin):
         blocked = view.ir < self.spec.ir_range * 0.999
         if not near.any() and not blocked.any():
             return np.zeros(2), ()
-        push = -(view.rel[near] / d[near, None] ** 3).sum(axis=0) if near.any() else 0.0
+        dn = d[near]
+        push = -(view.rel[near] / (dn * dn * dn)[:, None]).sum(axis=0) if near.any() else 0.0
         if blocked.any():  # a wall or an obstacle: away from it
             ang = self.spec.ir_angles[blocked]
-            push = push - 400.0 * np.array([np.cos(ang).sum(), np.sin(ang).sum()])
-        bearing = float(np.arctan2(push[1], push[0]))
-        forward = p.speed * max(0.0, np.cos(bearing))
+            push = push - 400.0 * np.array([fpmath.cos(ang).sum(), fpmath.sin(ang).sum()])
+        bearing = float(fpmath.arctan2(push[1], push[0]))
+        forward = p.speed * max(0.0, fpmath.cos(bearing))
         return self.drive(forward, p.turn_gain * bearing), ()

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.errors import RunError
 from swarm_mj.growth import Medium
 from swarm_mj.growth.medium import Message
@@ -55,7 +56,7 @@ def neighbours(edges: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.nd
 
 def _frame(vec: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """World-frame vectors (..., 2) in the robot frames of yaws (...,) rad."""
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = fpmath.cos(yaw), fpmath.sin(yaw)
     return np.stack([c * vec[..., 0] + s * vec[..., 1], -s * vec[..., 0] + c * vec[..., 1]],
                     axis=-1)
 
