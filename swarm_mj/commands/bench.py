@@ -247,7 +247,6 @@ def bench_model(args: argparse.Namespace):
                    f"{r['physics_ratio']:5.2f} {r['links']:5d} {r['peak_rss_mb']:9.0f}")
 
 
-#: The benchmarks, in the order they print: (name, function).
 def bench_envs(args: argparse.Namespace) -> list[str]:
     """Learning environments (:mod:`swarm_mj.envs`): PettingZoo ParallelEnv steps per
     second (one step = one control period of every robot, random wheel speeds), on the
@@ -282,6 +281,7 @@ def bench_envs(args: argparse.Namespace) -> list[str]:
     return lines
 
 
+#: The benchmarks, in the order they print: (name, function).
 BENCHMARKS = [("physics", bench_physics), ("ir", bench_ir), ("model", bench_model),
               ("envs", bench_envs)]
 
