@@ -66,7 +66,8 @@ nav:
       - Travel and push a box: how-to/locomotion.md
       - Look at a run: how-to/viewing.md
       - Regression tests on fixed seeds: how-to/regression-tests.md
-      # slot: "Bring your own controller" (swarm_mj/api.py, swarm_mj/envs/) adds its guide here
+      - Bring your own controller: controllers.md
+      - Learning environments: envs.md
   - The model: model.md
   - Results:
       - results/index.md
@@ -90,7 +91,7 @@ nav:
           - Controller interface: reference/api/controller.md
           - Growth: reference/api/growth.md
           - Campaigns: reference/api/campaign.md
-          # slot: swarm_mj.api and swarm_mj.envs (issue "Bring your own controller")
+          - Python API, plugins, environments: reference/api/python.md
   - Background:
       - Genomes and growth: genome.md
       - Robots, arena, physics: world.md

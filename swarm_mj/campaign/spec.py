@@ -146,6 +146,8 @@ def _known_key(dotted: str) -> bool:
     parts = dotted.split(".")
     if len(parts) == 3 and parts[:2] == ["genome", "params"]:
         return bool(parts[2])
+    if len(parts) == 2 and parts[0] == "controller":
+        return bool(parts[1])  # a plugin's own keys, checked against its Params on loading
     return len(parts) == 2 and parts[1] in SCHEMA.get(parts[0], {})
 
 

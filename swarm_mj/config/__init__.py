@@ -28,6 +28,7 @@ from swarm_mj.config.profiles import expand_profile
 from swarm_mj.config.schema import MOVED, REMOVED, REMOVED_CHOICES, REQUIRED, SCHEMA, Key
 from swarm_mj.config.sections import SECTIONS
 from swarm_mj.errors import UserError, check_known_keys, did_you_mean
+from swarm_mj.plugins.spec import controller_section
 
 
 @dataclass(frozen=True)
@@ -185,9 +186,10 @@ def sections_of(raw: dict[str, dict[str, Any]]) -> dict[str, Any]:
 
 def validate(data: dict, source: str) -> ExperimentConfig:
     """Validate a nested dict (as read from TOML) against :data:`SCHEMA`, its
-    ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`); every key's
-    needs are checked last (:func:`check_needs`)."""
-    data = expand_profile(data)
+    ``experiment.profile`` expanded first (:mod:`swarm_mj.config.profiles`) and a plugin's
+    ``[controller]`` table checked against its own parameters (:mod:`swarm_mj.plugins`);
+    every key's needs are checked last (:func:`check_needs`)."""
+    data, controller = controller_section(expand_profile(data), source)  # swarm_mj.plugins
     raw: dict[str, dict[str, Any]] = {}
     for section in data:
         if section not in SCHEMA:
@@ -217,7 +219,8 @@ def validate(data: dict, source: str) -> ExperimentConfig:
         raise UserError(source, "genome", f"preset={g['preset']!r}, path={g['path']!r}",
                         "exactly one of genome.preset and genome.path")
     check_needs(source, raw)
-    return ExperimentConfig(source=source, raw=raw, sections=sections_of(raw))
+    return ExperimentConfig(source=source, raw=raw | ({"controller": controller} if controller
+                                                      else {}), sections=sections_of(raw))
 
 
 def _parse_override(text: str) -> tuple[list[str], Any]:

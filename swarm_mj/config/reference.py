@@ -64,6 +64,12 @@ def key_reference_markdown() -> str:
             lines.append(f"| `{name}` | {spec.kind} | {_default(spec)} | {_allowed(spec)} "
                          f"| {_unit(spec)} | {text} | {needs} |")
         lines.append("")
+    lines += ["## [controller]", "",
+              "A controller plugin in place of the paper's springs and search (the "
+              "[controllers](../controllers.md) page): `class` (str, `\"package.module:Name\"`) "
+              "names the class; every other key of the section is one of the fields of "
+              "its frozen `Name.Params` dataclass, validated against their types. With a "
+              "`class`, `[genome]` may be left out (the plugin runs alone).", ""]
     lines += ["## Keys that moved or were removed", "",
               "A file that sets one is refused in one line saying so; "
               "`swarm-mj migrate FILE.toml` rewrites it.", "",
