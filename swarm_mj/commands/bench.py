@@ -24,14 +24,14 @@ import time
 DEFAULT_EXPERIMENT = "experiments/fig5_creature.toml"
 
 
-def _world(n: int, fidelity: str, ir_mode: str = "fast", seed: int = 0):
+def _world(n: int, fidelity: str, seed: int = 0):
     import numpy as np
 
     from swarm_mj.seeding import trial_rngs
     from swarm_mj.world import World, WorldConfig
 
     side = max(0.2 * math.sqrt(n), 0.3)
-    cfg = WorldConfig(n_robots=n, fidelity=fidelity, arena_size=(side, side), ir_mode=ir_mode)
+    cfg = WorldConfig(n_robots=n, fidelity=fidelity, arena_size=(side, side))
     rngs = trial_rngs(seed)
     world = World(cfg, rngs["placement"])
     speeds = rngs["controller"].uniform(-1, 1, size=(n, 2)) * world.max_wheel_speed
@@ -80,7 +80,7 @@ def bench_ir(args: argparse.Namespace) -> list[str]:
                     out = f()
                 return (time.perf_counter() - t0) / reps * 1e3, out
 
-            tf, a = timed(world.ir_ranges_fast)
+            tf, a = timed(world.ir_ranges)
             tm, b = timed(world.ir_ranges_mujoco)
             lines.append(f"  {fidelity:8} {n:5d} {tf:8.2f} {tm:8.2f} "
                          f"{float(np.max(np.abs(a - b))):13.2e}")

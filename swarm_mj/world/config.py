@@ -8,7 +8,6 @@ from dataclasses import dataclass
 from swarm_mj.errors import UserError
 
 FIDELITIES = ("planar", "wheeled")
-IR_MODES = ("fast", "mujoco")
 #: Physics timestep per fidelity when ``WorldConfig.timestep`` is None (seconds). Planar
 #: 0.02 s (5 steps per 0.1 s tick): the velocity actuators are integrated implicitly
 #: (implicitfast), and over 6 s of random driving with collisions the poses stay within
@@ -62,7 +61,6 @@ class WorldConfig:
         ir_range: IR rangefinder cutoff, metres (nothing seen reads ``ir_range``).
         timestep: physics timestep, s; None = 0.02 (planar) or 0.01 (wheeled).
         control_period: seconds advanced by one ``World.step``; a multiple of the timestep.
-        ir_mode: ``"fast"`` (culled analytic ray cast) or ``"mujoco"`` (the rangefinders).
         objects: movable objects, the validated ``[objects] items`` tables
             (:mod:`swarm_mj.world.objects`); () = none.
     """
@@ -76,7 +74,6 @@ class WorldConfig:
     ir_range: float = 0.05
     timestep: float | None = None
     control_period: float = 0.1
-    ir_mode: str = "fast"
     objects: tuple = ()
 
     def __post_init__(self):
@@ -85,8 +82,6 @@ class WorldConfig:
             raise _bad("n_robots", n, "an integer >= 0")
         if self.fidelity not in FIDELITIES:
             raise _bad("fidelity", self.fidelity, "one of " + ", ".join(FIDELITIES))
-        if self.ir_mode not in IR_MODES:
-            raise _bad("ir_mode", self.ir_mode, "one of " + ", ".join(IR_MODES))
         object.__setattr__(self, "arena_size", _pair("arena_size", self.arena_size))
         if not isinstance(self.walls, bool):
             raise _bad("walls", self.walls, "true or false")

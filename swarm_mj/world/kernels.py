@@ -1,24 +1,28 @@
 """Compiled kernels (numba) of the IR sense and of the planar control update.
 
-Each kernel is the numpy path it replaces, operation for operation in the same order, so the
-results are the same bits (``tests/world/test_raycast_kernels.py`` checks ``np.array_equal``
-with the reference on random and degenerate scenes):
-
-- :func:`sense` = ``World.ir_origins`` (``ir_sites.pose_sites_z``) + ``raycast.cast``: the IR
-  sites posed from the robot bodies, the rays normalised, against the static rectangles and
-  circles within range, then against the other robots' circles. The robot-robot candidates
-  come from a uniform grid of cells no smaller than the k-d tree's query radius (each robot
-  against the robots of its own and the 8 neighbouring cells) instead of
-  ``cKDTree.query_pairs``: every pair closer than the radius is found by both; beyond it
-  a pair changes no reading (see ``raycast.cast``), so the readings are the same.
-- :func:`planar_wheels` and :func:`planar_ctrl` = the numpy of ``World.step``'s packed
-  planar path: the wheel speeds clipped and turned into (v, omega), and every substep
-  the world-frame velocity targets ``v cos(yaw)``, ``v sin(yaw)``.
+- :func:`pose_sites`: the IR sites posed from the robot bodies with the operations of
+  MuJoCo's ``mj_local2Global`` in its order, so the same bits as the full model's
+  ``site_xpos`` / ``site_xmat`` for bodies turned about z only
+  (tests/world/test_physics_model.py checks it against MuJoCo);
+- :func:`sense`: the IR readings, a culled analytic ray cast. MuJoCo's rangefinder (like
+  ``mj_ray``) tests every geom in the scene: 1000 robots x 8 rays cost ~380 ms per call.
+  The rays are horizontal, so each robot's shell is a circle and each wall or box obstacle
+  an axis-aligned rectangle in 2D; a robot's rays are tested against the static shapes
+  within range of it and against the robots of its own and the 8 neighbouring cells of a
+  uniform grid (cells no smaller than the reach of a ray plus a robot's radius). The result
+  is MuJoCo's rangefinder reading with ``cutoff = ir_range`` (nearest non-negative hit
+  distance along the ray, clipped to ``ir_range``; nothing seen = ``ir_range``), to ~1e-12 m
+  for planar robots (tests/world/test_raycast.py checks 1e-6 against the rangefinders on
+  random scenes). For wheeled robots the rays are projected onto the floor plane, which
+  ignores their small pitch and roll.
+- :func:`planar_wheels` and :func:`planar_ctrl`: ``World.step``'s planar path: the wheel
+  speeds clipped and turned into (v, omega), and every substep the world-frame velocity
+  targets ``v cos(yaw)``, ``v sin(yaw)``.
 
 A minimum is taken as numpy's ``np.minimum`` takes it (:func:`_min`: NaN propagates, of two
-equal values the second), so even the sign of a zero follows the numpy path. Plain loops,
-``cache=True``, ``error_model="numpy"`` (x / 0 is inf or NaN, as in numpy), no
-``fastmath`` (no reassociation, no fused multiply-add), one core.
+equal values the second), as the kernels' first (numpy) form did, so that the trials'
+bits stay the same. Plain loops, ``cache=True``, ``error_model="numpy"`` (x / 0 is inf or
+NaN, as in numpy), no ``fastmath`` (no reassociation, no fused multiply-add), one core.
 """
 
 from __future__ import annotations
@@ -49,7 +53,8 @@ def _max(a, b):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def _ray_circle(ox, oy, dx, dy, cx, cy, r):
-    """``raycast._ray_circle`` for one ray and one circle (radius ``r``)."""
+    """Distance along the unit ray (o, d) to the circle (c, r): the smallest root >= 0, or
+    inf. As MuJoCo's ray-vs-cylinder side test, from inside a circle it is the exit."""
     fx = ox - cx
     fy = oy - cy
     b = fx * dx + fy * dy
@@ -66,7 +71,8 @@ def _ray_circle(ox, oy, dx, dy, cx, cy, r):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def _slab(o, d, lo, hi):
-    """(tmin, tmax) of ``raycast._ray_rect`` along one axis."""
+    """(tmin, tmax) of :func:`_ray_rect` along one axis (a ray parallel to the slab:
+    inside it (-inf, inf), outside no hit)."""
     if d == 0:
         if o >= lo and o <= hi:
             return -_INF, _INF
@@ -79,7 +85,8 @@ def _slab(o, d, lo, hi):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def _ray_rect(ox, oy, dx, dy, x0, y0, x1, y1):
-    """``raycast._ray_rect`` for one ray and one rectangle [x0, x1] x [y0, y1]."""
+    """Distance along the unit ray (o, d) to the rectangle [x0, x1] x [y0, y1]: the
+    smallest >= 0, or inf."""
     tminx, tmaxx = _slab(ox, dx, x0, x1)
     tminy, tmaxy = _slab(oy, dy, y0, y1)
     t_enter = _max(tminx, tminy)
@@ -94,9 +101,15 @@ def _ray_rect(ox, oy, dx, dy, x0, y0, x1, y1):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs):
-    """``ir_sites.pose_sites_z`` into ``org`` and ``dirs`` (N, K, 2). ``body`` (N,): the
-    robots' body ids."""
+def pose_sites(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs):
+    """World (x, y) of the sites fixed on the bodies ``body`` (N,) int64, as
+    ``mj_kinematics`` computes them, into ``org`` (N, K, 2) (``site_xpos[..., :2]``), and
+    the x, y of the site z axes into ``dirs`` (N, K, 2) (``site_xmat[..., [2, 5]]``).
+
+    ``xpos`` (nbody, 3), ``xmat`` (nbody, 9), ``xquat`` (nbody, 4): the bodies' poses;
+    ``site_pos`` (K, 3), ``site_quat`` (K, 4): the sites in the body frame. The terms that
+    are exact zeros for bodies turned about z only and sites with horizontal z axes
+    (``xquat[:, 1:3]``, ``xmat[:, [2, 5]]``, ``site_quat[:, 3]``) are left out."""
     for i in range(body.shape[0]):
         b = body[i]
         p0, p1 = xpos[b, 0], xpos[b, 1]
@@ -174,8 +187,8 @@ def _neighbours(i, centres, order, start, ix, iy, nx, ny, cut2, nbr):
 @numba.njit(cache=True, error_model="numpy")
 def grid_pairs(centres, cut):
     """(P, 2) int64 pairs i < j of ``centres`` (N, 2) closer than ``cut`` (squared
-    distance <= cut^2), as :func:`sense` finds them, sorted (for tests against
-    ``cKDTree.query_pairs``)."""
+    distance <= cut^2), as :func:`sense` finds them, sorted (the tests check them against
+    ``scipy.spatial.cKDTree.query_pairs``)."""
     n = centres.shape[0]
     if n < 2:
         return np.zeros((0, 2), dtype=np.int64)
@@ -197,10 +210,12 @@ def grid_pairs(centres, cut):
 @numba.njit(cache=True, error_model="numpy")
 def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, max_range,
           reach, rects, circles, org, dirs, out):
-    """IR readings of N robots with K rays each: ``World.ir_origins`` + ``raycast.cast``.
+    """IR readings of N robots with K rays each (module docs).
 
     Robot by robot: its candidate shapes (the static rectangles, then circles, within
-    range; then the robots of the neighbouring cells closer than the k-d tree's radius),
+    ``max_range + reach`` (+ 1e-6 m for rounding); then the robots of the neighbouring cells
+    closer than ``reach + max_range + radius``: a ray from within ``reach`` of a centre
+    cannot come within ``max_range`` of a circle farther away),
     and only if it has any, its unit rays against them in that order; a robot without
     candidates reads ``max_range`` on every ray (``min(inf, max_range)``).
 
@@ -210,17 +225,20 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
         gxpos (ngeom, 3): ``data.geom_xpos``; shell (N,) int64: the robots' shell geom ids
             (the circles' centres, x and y).
         site_pos (K, 3), site_quat (K, 4): the IR sites in the body frame.
-        radius, max_range, reach: as in ``raycast.cast`` (m).
-        rects (B, 4), circles (C, 3): the static shapes, as in ``raycast.cast``.
+        radius: the robots' shell radius, m; max_range: the IR range (readings are
+            clipped to it, nothing seen reads it), m; reach: the largest distance from a
+            robot's centre to its rays' origins, m.
+        rects (B, 4): static axis-aligned rectangles (xmin, ymin, xmax, ymax) (walls,
+            boxes); circles (C, 3): static circles (x, y, r) (cylinders); m.
         org, dirs (N, K, 2): written with the rays' origins and (unnormalised) directions.
         out (N, K): written with the readings in [0, max_range].
 
     Returns:
-        False (and ``out`` unwritten) where a centre is not finite (no grid): the caller
-        takes the numpy path, True otherwise.
+        False (and ``out`` unwritten) where a centre is not finite (no grid), True
+        otherwise.
     """
     n, s = out.shape[0], out.shape[1]
-    _pose(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs)
+    pose_sites(xpos, xmat, xquat, body, site_pos, site_quat, org, dirs)
     if n == 0:
         return True
     centres = np.empty((n, 2))
@@ -229,8 +247,8 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
         centres[i, 0], centres[i, 1] = gxpos[g, 0], gxpos[g, 1]
         if not (np.isfinite(centres[i, 0]) and np.isfinite(centres[i, 1])):
             return False
-    near = max_range + reach + 1e-6  # raycast._CULL_MARGIN
-    cut = reach + max_range + radius  # the k-d tree's query radius in raycast.cast
+    near = max_range + reach + 1e-6  # the culling's slack: far above rounding
+    cut = reach + max_range + radius  # robot pairs farther apart change no reading
     cut2 = cut * cut
     order, start, ix, iy, nx, ny = _grid(centres, cut)
     nr, nc = rects.shape[0], circles.shape[0]
@@ -256,7 +274,7 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
             for k in range(s):
                 out[i, k] = _min(_INF, max_range)
             continue
-        for k in range(s):  # the unit rays, as raycast.cast normalises them
+        for k in range(s):  # the unit rays
             zx, zy = dirs[i, k, 0], dirs[i, k, 1]
             norm = np.sqrt(zx * zx + zy * zy)
             ux[k], uy[k] = zx / norm, zy / norm
@@ -281,26 +299,28 @@ def sense(xpos, xmat, xquat, body, gxpos, shell, site_pos, site_quat, radius, ma
 
 
 @numba.njit(cache=True, error_model="numpy")
-def planar_wheels(w, wmax, wheel_radius, axle_track, v, ctrl):
+def planar_wheels(w, wmax, wheel_radius, axle_track, act, v, ctrl):
     """``World.step``'s planar conversion: wheel speeds ``w`` (N, 2) [left, right] (rad/s)
-    clipped to +-``wmax`` like ``np.minimum(np.maximum(w, -wmax), wmax)``, then ``v``
-    (N,) = r (wl + wr) / 2 written, and omega = r (wr - wl) / track into ``ctrl[3 i + 2]``
-    (packed actuators: robot i's at 3i, 3i+1, 3i+2)."""
+    clipped to +-``wmax`` (as ``np.minimum(np.maximum(w, -wmax), wmax)``: NaN stays NaN),
+    then ``v`` (N,) = r (wl + wr) / 2 (m/s) written, and omega = r (wr - wl) / track
+    (rad/s) into ``ctrl[act[i, 2]]`` (``act`` (N, 3) int64: robot i's vx, vy, wz
+    actuators)."""
     for i in range(w.shape[0]):
         wl = _min(_max(w[i, 0], -wmax), wmax)
         wr = _min(_max(w[i, 1], -wmax), wmax)
         v[i] = wheel_radius * (wl + wr) / 2
-        ctrl[3 * i + 2] = wheel_radius * (wr - wl) / axle_track
+        ctrl[act[i, 2]] = wheel_radius * (wr - wl) / axle_track
 
 
 @numba.njit(cache=True, error_model="numpy")
-def planar_ctrl(v, qpos, ctrl):
-    """One substep's world-frame velocity targets: ``ctrl[3 i] = v[i] cos(yaw_i)``,
-    ``ctrl[3 i + 1] = v[i] sin(yaw_i)``, ``yaw_i = qpos[3 i + 2]`` (packed joints)."""
+def planar_ctrl(v, qpos, q, act, ctrl):
+    """One substep's world-frame velocity targets: ``ctrl[act[i, 0]] = v[i] cos(yaw_i)``,
+    ``ctrl[act[i, 1]] = v[i] sin(yaw_i)``, ``yaw_i = qpos[q[i, 2]]`` (``q`` (N, 3) int64:
+    robot i's x, y, yaw joint addresses)."""
     for i in range(v.shape[0]):
-        yaw = qpos[3 * i + 2]
-        ctrl[3 * i] = v[i] * math.cos(yaw)
-        ctrl[3 * i + 1] = v[i] * math.sin(yaw)
+        yaw = qpos[q[i, 2]]
+        ctrl[act[i, 0]] = v[i] * math.cos(yaw)
+        ctrl[act[i, 1]] = v[i] * math.sin(yaw)
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -9,12 +9,10 @@ import numpy as np
 
 import swarm_mj.world.fast_compile as fast_compile
 import swarm_mj.world.kernels as kernels
-import swarm_mj.world.raycast as raycast
-from swarm_mj import fpmath
 from swarm_mj.errors import RunError
 from swarm_mj.world.arena import build_spec, place_robots
 from swarm_mj.world.config import WorldConfig
-from swarm_mj.world.ir_sites import ir_site_frames, pose_sites_z
+from swarm_mj.world.ir_sites import ir_site_frames
 from swarm_mj.world.object_specs import placement_config
 from swarm_mj.world.objects import ObjectSet
 from swarm_mj.world.robot_specs import (
@@ -48,9 +46,6 @@ class World:
             ``fast_compile.applies``, ``fast_compile.compile_planar`` with the specs it
             builds, and ``build`` is the placement), ``setup`` (``MjData``, name
             look-ups, the first ``mj_forward``). Informational (``swarm-mj bench``).
-        kernels: True (default): the compiled kernels of ``world/kernels.py`` for the IR
-            ray cast (:meth:`ir_ranges_fast`) and the packed planar :meth:`step`; False:
-            their numpy reference paths. The same bits either way (tests check it).
     """
 
     robot_radius = ROBOT_RADIUS
@@ -63,7 +58,6 @@ class World:
         self.n = cfg.n_robots
         self.ir_range = float(cfg.ir_range)
         self.ir_angles = IR_ANGLES.copy()
-        self.kernels = True
         t0 = time.perf_counter()
         self.initial_poses = place_robots(placement_config(cfg), rng)
         t1 = time.perf_counter()
@@ -94,21 +88,17 @@ class World:
         J, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR
         self._body = ids(mujoco.mjtObj.mjOBJ_BODY, "r{}_robot")
         self._shell = ids(mujoco.mjtObj.mjOBJ_GEOM, "r{}_shell")
-        # the same rows as slices where the ids are evenly spaced (as built: views, no gather)
-        self._body_rows, self._shell_rows = _rows(self._body), _rows(self._shell)
         # IR sites are not in the physics model: posed from the body (ir_site_frames)
         self._site_pos, self._site_quat = ir_site_frames()
-        assert not np.any(self._site_quat[:, 3]), "pose_sites_z needs horizontal site z axes"
+        assert not np.any(self._site_quat[:, 3]), "pose_sites needs horizontal site z axes"
         jx, jy, jw = ids(J, "r{}_x"), ids(J, "r{}_y"), ids(J, "r{}_yaw")
         self._q = np.ascontiguousarray(np.stack([m.jnt_qposadr[j] for j in (jx, jy, jw)],
                                                 axis=1).reshape(n, 3), dtype=np.int64)
         self._v = np.stack([m.jnt_dofadr[j] for j in (jx, jy, jw)], axis=1).reshape(n, 3)
         if cfg.fidelity == "planar":
-            self._act = np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
-                                 axis=1).reshape(n, 3)
-            packed = np.arange(3 * n).reshape(n, 3)
-            self._packed = (m.nq == m.nu == 3 * n and np.array_equal(self._q, packed)
-                            and np.array_equal(self._act, packed))
+            self._act = np.ascontiguousarray(
+                np.stack([ids(A, "r{}_vx"), ids(A, "r{}_vy"), ids(A, "r{}_wz")],
+                         axis=1).reshape(n, 3), dtype=np.int64)
         else:
             self._vz = m.jnt_dofadr[ids(J, "r{}_z")] if n else np.zeros(0, dtype=int)
             self._act = np.stack([ids(A, "r{}_left"), ids(A, "r{}_right")],
@@ -194,37 +184,13 @@ class World:
             raise ValueError(f"wheel_speeds: shape {w.shape}, expected ({self.n}, 2)")
         m, d = self.model, self.data
         planar = self.cfg.fidelity == "planar"
-        if planar and self._packed and self.kernels:  # the numpy below, compiled
+        if planar:  # wheel speeds clipped, (v, omega), and each substep's velocity targets
             v = np.empty(self.n)
             kernels.planar_wheels(w, self.max_wheel_speed, self.wheel_radius,
-                                  self.axle_track, v, d.ctrl)
+                                  self.axle_track, self._act, v, d.ctrl)
             for _ in range(self.cfg.substeps):
-                kernels.planar_ctrl(v, d.qpos, d.ctrl)
+                kernels.planar_ctrl(v, d.qpos, self._q, self._act, d.ctrl)
                 mujoco.mj_step(m, d)
-            self._check()
-            mujoco.mj_kinematics(m, d)  # so site/geom poses match qpos for ir_ranges()
-            return
-        # = np.clip (the same values, NaN included), with less call overhead
-        w = np.minimum(np.maximum(w, -self.max_wheel_speed), self.max_wheel_speed)
-        if planar:
-            v = self.wheel_radius * (w[:, 0] + w[:, 1]) / 2
-            om = self.wheel_radius * (w[:, 1] - w[:, 0]) / self.axle_track
-            if self._packed:  # robot i's joints and actuators at 3i, 3i+1, 3i+2: views
-                ctrl, yaw = d.ctrl.reshape(-1, 3), d.qpos.reshape(-1, 3)[:, 2]
-                ctrl[:, 2] = om
-                for _ in range(self.cfg.substeps):
-                    np.multiply(v, fpmath.cos(yaw), out=ctrl[:, 0])
-                    np.multiply(v, fpmath.sin(yaw), out=ctrl[:, 1])
-                    mujoco.mj_step(m, d)
-            else:
-                qyaw = self._q[:, 2]
-                ax, ay = self._act[:, 0], self._act[:, 1]
-                d.ctrl[self._act[:, 2]] = om
-                for _ in range(self.cfg.substeps):
-                    yaw = d.qpos[qyaw]
-                    d.ctrl[ax] = v * fpmath.cos(yaw)
-                    d.ctrl[ay] = v * fpmath.sin(yaw)
-                    mujoco.mj_step(m, d)
         else:
             d.ctrl[self._act[:, 0]] = w[:, 0]
             d.ctrl[self._act[:, 1]] = w[:, 1]
@@ -270,12 +236,8 @@ class World:
     @property
     def poses(self) -> np.ndarray:
         """(N, 3) x, y (m), yaw (rad, in [-pi, pi))."""
-        if self.kernels:  # the same numbers as the numpy below
-            out = np.empty((self.n, 3))
-            kernels.poses(self.data.qpos, self._q, out)
-            return out
-        out = self.data.qpos[self._q]
-        out[:, 2] = (out[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        out = np.empty((self.n, 3))
+        kernels.poses(self.data.qpos, self._q, out)
         return out
 
     @property
@@ -291,40 +253,32 @@ class World:
         return float(0.5 * np.sum(mass * (vel[:, 0] ** 2 + vel[:, 1] ** 2) + izz * vel[:, 2] ** 2))
 
     def ir_ranges(self) -> np.ndarray:
-        """(N, 8) IR readings, m; nothing seen = ir_range. ``ir_mode`` picks the method."""
-        if self.cfg.ir_mode == "mujoco":
-            return self.ir_ranges_mujoco()
-        return self.ir_ranges_fast()
+        """(N, 8) IR readings, m; nothing seen = ir_range: the IR sites posed from the
+        robot bodies and a culled analytic ray cast (``kernels.sense``), the readings of
+        MuJoCo's rangefinders (:meth:`ir_ranges_mujoco`, the tests' oracle) to ~1e-12 m.
+        Raises ``RunError`` where a robot's position is not finite."""
+        d = self.data
+        n, s = self.n, len(self._site_pos)
+        org, dirs, r = np.empty((n, s, 2)), np.empty((n, s, 2)), np.empty((n, s))
+        if not kernels.sense(d.xpos, d.xmat, d.xquat, self._body, d.geom_xpos, self._shell,
+                             self._site_pos, self._site_quat, self.robot_radius,
+                             self.ir_range, self.robot_radius + 1e-3, self._rects,
+                             self._circles, org, dirs, r):
+            raise RunError(f"IR at t={d.time:.4f}: a robot's position is not finite")
+        if self.objects is not None:  # movable objects (world/objects.py)
+            r = self.objects.see(d, org, dirs, r, self.ir_range)
+        return r
 
     def ir_origins(self) -> tuple[np.ndarray, np.ndarray]:
         """(N, 8, 2) origins (m) and (N, 8, 2) unit directions (x, y) of the IR rays, world
         frame: the IR sites' ``site_xpos`` and the z axis of ``site_xmat``, posed
-        here from the body pose with MuJoCo's own arithmetic (:func:`pose_sites`, through its
-        z-rotation form :func:`pose_sites_z`: both robots turn about z only)."""
-        d, b = self.data, self._body_rows
-        return pose_sites_z(d.xpos[b], d.xmat[b], d.xquat[b], self._site_pos, self._site_quat)
-
-    def ir_ranges_fast(self) -> np.ndarray:
-        """The culled analytic ray cast (``raycast.cast``) on the current site poses; with
-        :attr:`kernels`, its compiled form ``kernels.sense`` (the same readings)."""
-        d = self.data
-        if self.kernels:
-            n, s = self.n, len(self._site_pos)
-            org, dirs, r = np.empty((n, s, 2)), np.empty((n, s, 2)), np.empty((n, s))
-            if kernels.sense(d.xpos, d.xmat, d.xquat, self._body, d.geom_xpos, self._shell,
-                             self._site_pos, self._site_quat, self.robot_radius,
-                             self.ir_range, self.robot_radius + 1e-3, self._rects,
-                             self._circles, org, dirs, r):
-                if self.objects is not None:  # movable objects (world/objects.py)
-                    r = self.objects.see(d, org, dirs, r, self.ir_range)
-                return r
-        org, dirs = self.ir_origins()
-        centres = d.geom_xpos[self._shell_rows, :2]
-        r = raycast.cast(org, dirs, centres, self.robot_radius, self.ir_range,
-                         self._rects, self._circles, reach=self.robot_radius + 1e-3)
-        if self.objects is not None:  # movable objects (world/objects.py)
-            r = self.objects.see(d, org, dirs, r, self.ir_range)
-        return r
+        here from the body pose with MuJoCo's own arithmetic (``kernels.pose_sites``: both
+        robots turn about z only)."""
+        d, n, s = self.data, self.n, len(self._site_pos)
+        org, dirs = np.empty((n, s, 2)), np.empty((n, s, 2))
+        kernels.pose_sites(d.xpos, d.xmat, d.xquat, self._body, self._site_pos,
+                           self._site_quat, org, dirs)
+        return org, dirs
 
     def ir_ranges_mujoco(self) -> np.ndarray:
         """MuJoCo's rangefinders of the full model (:meth:`visual`) posed at the current state,
@@ -339,13 +293,3 @@ class World:
         r[r < 0] = self.ir_range
         return np.minimum(r, self.ir_range)
 
-
-def _rows(ids: np.ndarray):
-    """``ids`` (K,) as a ``slice`` selecting the same rows in the same order when they are
-    evenly spaced and increasing (indexing with it gives a view, not a copy), else ``ids``."""
-    if len(ids) < 2:
-        return ids
-    step = int(ids[1] - ids[0])
-    if step < 1 or not np.array_equal(np.diff(ids), np.full(len(ids) - 1, step)):
-        return ids
-    return slice(int(ids[0]), int(ids[-1]) + 1, step)

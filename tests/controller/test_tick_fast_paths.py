@@ -1,7 +1,7 @@
 """The tick's fast paths give exactly (bit for bit) what the numpy calls they replace gave:
 squared-length thresholds for ``np.hypot(...) < limit``, binary search for ``np.isin``,
 sorted insertion for ``unique_pairs``, per-column sensor reductions, nested ``np.where``
-for ``np.select``, the explicit ray-circle products for ``np.einsum``."""
+for ``np.select``."""
 
 import numpy as np
 import pytest
@@ -11,7 +11,6 @@ from swarm_mj.controller.flock import FlockController, directed_edges
 from swarm_mj.controller.local_stop import shorter_than
 from swarm_mj.growth.neighbourhood import unique_pairs
 from swarm_mj.sim.edges import linked_edges, motion_edges
-from swarm_mj.world import raycast
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -47,31 +46,6 @@ def test_linked_and_motion_edges_match_isin_and_unique(seed):
     ref = (np.isin(keys, np.minimum(a, b) * n + np.maximum(a, b)) if len(links) and len(got)
            else np.zeros(len(got), dtype=bool))
     assert np.array_equal(linked_edges(got, links, n), ref)
-
-
-def _ray_circle_einsum(o, d, c, r):  # the formula before: einsum, a NaN mask, two passes
-    f = o - c
-    b = np.einsum("...i,...i->...", f, d)
-    cc = np.einsum("...i,...i->...", f, f) - r * r
-    disc = b * b - cc
-    with np.errstate(invalid="ignore"):
-        sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
-    t0, t1 = -b - sq, -b + sq
-    t = np.where(t0 >= 0, t0, np.where(t1 >= 0, t1, np.inf))
-    return np.where(np.isnan(t), np.inf, t)
-
-
-def test_ray_circle_matches_einsum_formula():
-    rng = np.random.default_rng(3)
-    o = rng.uniform(-1, 1, (500, 8, 2))
-    d = rng.normal(size=(500, 8, 2))
-    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
-    c = rng.uniform(-1, 1, (500, 1, 2))
-    for r in (0.03, 0.5, 2.0):
-        assert np.array_equal(raycast._ray_circle(o, d, c, r), _ray_circle_einsum(o, d, c, r))
-    cs, rs = rng.uniform(-1, 1, (300, 2)), rng.uniform(0.01, 1, 300)
-    assert np.array_equal(raycast._ray_circle(o[:300, 0], d[:300, 0], cs, rs),
-                          _ray_circle_einsum(o[:300, 0], d[:300, 0], cs, rs))
 
 
 def test_unicycle_to_wheels_matches_reduction():

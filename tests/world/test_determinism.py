@@ -68,7 +68,7 @@ def test_too_many_robots_is_one_line_user_error():
 
 
 @pytest.mark.parametrize("kw", [
-    {"fidelity": "legs"}, {"ir_mode": "slow"}, {"n_robots": -1}, {"n_robots": 2.5},
+    {"fidelity": "legs"}, {"n_robots": -1}, {"n_robots": 2.5},
     {"arena_size": (1.0,)}, {"ir_range": 0}, {"control_period": 0.105},
     {"obstacles": ({"kind": "cone", "pos": (0, 0)},)},
     {"obstacles": ({"kind": "box", "pos": (0, 0), "size": (0.1, 0.1), "radius": 1},)},

@@ -1,15 +1,17 @@
-"""The compiled kernels of ``world/kernels.py`` against the numpy paths they replace: the
-same bits (``tobytes``, so even the sign of a zero), on random scenes, robots touching or
-overlapping, rays parallel to the walls, static boxes and cylinders, far-apart robots."""
+"""The compiled kernels of ``world/kernels.py`` on cases computed by hand and against outside
+oracles (``scipy.spatial.cKDTree`` for the grid's pairs; MuJoCo's rangefinders for whole
+scenes are in test_raycast.py and test_objects.py): robots touching or overlapping, rays
+parallel to the walls, degenerate frames, far-apart robots, wheel limits and yaw wraps."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
 
-from swarm_mj.world import World, WorldConfig, kernels, raycast
-from swarm_mj.world.ir_sites import ir_site_frames, pose_sites_z
-from swarm_mj.world.object_specs import check_item
+from swarm_mj.world import kernels
+from swarm_mj.world.ir_sites import ir_site_frames
 
 R = 0.054  # robot radius
 REACH = R + 1e-3
@@ -30,8 +32,8 @@ def _bodies(centres, yaw):
     return xpos, xmat, xquat
 
 
-def _both(centres, yaw, max_range=0.1, rects=None, circles=None, xquat=None):
-    """(kernel readings, org, dirs), (numpy readings, org, dirs) of one scene."""
+def _sense(centres, yaw, max_range=0.1, rects=None, circles=None, xquat=None):
+    """The readings (N, 8), ray origins and directions (N, 8, 2) of one scene."""
     xpos, xmat, xq = _bodies(centres, yaw)
     xquat = xq if xquat is None else xquat
     sp, sq = ir_site_frames()
@@ -42,52 +44,49 @@ def _both(centres, yaw, max_range=0.1, rects=None, circles=None, xquat=None):
     org, dirs, out = np.empty((n, s, 2)), np.empty((n, s, 2)), np.empty((n, s))
     assert kernels.sense(xpos, xmat, xquat, ids, xpos, ids, sp, sq, R, max_range, REACH,
                          rects, circles, org, dirs, out)
-    org_r, dirs_r = pose_sites_z(xpos, xmat, xquat, sp, sq)
-    ref = raycast.cast(org_r, dirs_r, xpos[:, :2], R, max_range, rects, circles,
-                       reach=REACH)
-    return (out, org, dirs), (ref, org_r, dirs_r)
-
-
-def _same(a, b):
-    assert a.shape == b.shape and a.tobytes() == b.tobytes()
+    return out, org, dirs
 
 
 WALLS = [[0.5, -0.55, 0.55, 0.55], [-0.55, -0.55, -0.5, 0.55],
          [-0.55, 0.5, 0.55, 0.55], [-0.55, -0.55, 0.55, -0.5]]
-BOXES = [[0.1, -0.2, 0.2, -0.05], [-0.3, 0.1, -0.25, 0.15]]
 CYLS = [[0.2, 0.25, 0.06], [-0.2, -0.3, 0.03]]
 
 
-@pytest.mark.parametrize("seed", range(6))
-def test_sense_equals_the_numpy_cast_on_random_scenes(seed):
-    rng = np.random.default_rng(seed)
-    n = [2, 30, 120, 300, 500, 700][seed]
-    centres = rng.uniform(-0.5, 0.5, (n, 2))
-    yaw = rng.uniform(-4, 4, n)
-    if seed % 2:  # every third robot's yaw a multiple of pi/2: rays along the axes
-        yaw[::3] = rng.integers(-4, 5, len(yaw[::3])) * (np.pi / 2)
-    (a, org, dirs), (b, org_r, dirs_r) = _both(centres, yaw, 0.1, WALLS + BOXES, CYLS)
-    _same(org, org_r)
-    _same(dirs, dirs_r)
-    _same(a, b)
-    assert np.sum(a < 0.1) > n  # many rays hit something
+def _facing(yaw_of_ray0):
+    """The yaw that points ir0 (at +18 degrees) along ``yaw_of_ray0``."""
+    _, dirs = _sense(np.zeros((1, 2)), np.zeros(1))[1:]  # ir0 of a robot at yaw 0
+    return yaw_of_ray0 - float(np.arctan2(dirs[0, 0, 1], dirs[0, 0, 0]))
 
 
-def test_sense_equals_the_numpy_cast_when_robots_touch_or_overlap():
-    rng = np.random.default_rng(7)
-    base = rng.uniform(-0.3, 0.3, (40, 2))
-    ang = rng.uniform(-np.pi, np.pi, 40)
-    gap = np.where(np.arange(40) % 3 == 0, 2 * R, rng.uniform(0.0, 2.5 * R, 40))
-    gap[5] = 0.0  # two robots at the same centre
-    other = base + gap[:, None] * np.column_stack([np.cos(ang), np.sin(ang)])
-    centres = np.concatenate([base, other, [[0.5 - R, 0.0], [-0.5 + R, 0.2]]])  # at walls
-    yaw = np.concatenate([rng.uniform(-4, 4, 80), [0.0, np.pi]])
-    (a, *_), (b, *_) = _both(centres, yaw, 0.1, WALLS, CYLS)
-    _same(a, b)
-    assert np.any(a < 1e-3)
+@pytest.mark.parametrize("gap", [0.0, 0.01, 0.03])
+def test_sense_reads_the_gap_to_a_robot_ahead_and_inside_an_overlap(gap):
+    """Robot 0's ir0 points along +x at robot 1 (centres 2R + gap apart): its ray meets
+    robot 1's shell ``gap`` past its own rim. Overlapping robots (centres R apart): the
+    ray starts inside robot 1 and reads the exit, 1.5 R along it."""
+    yaw = _facing(0.0)
+    out, org, _ = _sense(np.array([[0.0, 0.0], [2 * R + gap, 0.0]]), np.full(2, yaw))
+    start = org[0, 0, 0]  # ir0's origin on robot 0's rim (about R)
+    assert org[0, 0, 1] == pytest.approx(0.0, abs=1e-12)
+    assert out[0, 0] == pytest.approx(2 * R + gap - R - start, abs=1e-12)
+    assert out[1, 0] == 0.1  # robot 1's ir0 points away: nothing
+    out, org, _ = _sense(np.array([[0.0, 0.0], [R, 0.0]]), np.full(2, yaw))
+    assert out[0, 0] == pytest.approx(R + R - org[0, 0, 0], abs=1e-12)
 
 
-def test_sense_equals_the_numpy_cast_on_degenerate_frames():
+def test_sense_against_walls_boxes_and_cylinders_by_hand():
+    """One robot at the origin, ir0 along each axis: the reading is the distance from its
+    origin to the wall's inner face (an axis-parallel ray: the slab test's zero
+    direction); a cylinder ahead: its near side."""
+    for heading, face in ((0.0, 0.5), (np.pi / 2, 0.5), (np.pi, 0.5), (-np.pi / 2, 0.5)):
+        out, org, _ = _sense(np.zeros((1, 2)), np.array([_facing(heading)]), 0.6, WALLS)
+        along = org[0, 0] @ np.array([np.cos(heading), np.sin(heading)])
+        assert out[0, 0] == pytest.approx(face - along, abs=1e-9)
+    out, org, _ = _sense(np.array([[0.2, 0.25 - 0.06 - R - 0.02]]),
+                         np.array([_facing(np.pi / 2)]), 0.1, None, CYLS)
+    assert out[0, 0] == pytest.approx(0.25 - 0.06 - org[0, 0, 1], abs=1e-9)
+
+
+def test_sense_on_degenerate_frames():
     """Identity, half-turn and zero quaternions (rays of zero length: NaN directions,
     which see nothing)."""
     rng = np.random.default_rng(8)
@@ -96,21 +95,25 @@ def test_sense_equals_the_numpy_cast_on_degenerate_frames():
     xquat[0::3, 0] = 1.0
     xquat[1::3, 3] = 1.0  # xquat[2::3] = 0: every direction (0, 0)
     with np.errstate(invalid="ignore"):
-        (a, *_), (b, *_) = _both(centres, np.zeros(60), 0.1, WALLS + BOXES, CYLS,
-                                 xquat=xquat)
-    _same(a, b)
+        a, *_ = _sense(centres, np.zeros(60), 0.1, WALLS, CYLS, xquat=xquat)
     assert np.all(a[2::3] == 0.1) and np.any(a[0::3] < 0.1)
+    assert np.all((a >= 0.0) & (a <= 0.1))
 
 
 @pytest.mark.parametrize("spread", [1.0, 1e3, 1e9])
-def test_sense_finds_the_pairs_of_the_kd_tree_at_any_spread(spread):
-    """Clusters far apart: the grid's cells grow until at most 4 N + 64 of them."""
+def test_sense_sees_the_same_neighbours_at_any_spread(spread):
+    """Eight copies of one cluster far apart: the grid's cells grow, and every copy reads
+    what the cluster alone reads."""
     rng = np.random.default_rng(9)
-    clusters = rng.uniform(-spread, spread, (8, 2))
-    centres = (clusters[:, None, :] + rng.uniform(-0.3, 0.3, (8, 25, 2))).reshape(-1, 2)
-    (a, *_), (b, *_) = _both(centres, rng.uniform(-4, 4, 200), 0.1)
-    _same(a, b)
-    assert np.sum(a < 0.1) > 50
+    cluster = rng.uniform(-0.3, 0.3, (25, 2))
+    yaw = rng.uniform(-4, 4, 25)
+    alone, *_ = _sense(cluster, yaw)
+    offsets = np.arange(8)[:, None] * np.array([3.0 * spread, 0.0])
+    centres = (offsets[:, None, :] + cluster).reshape(-1, 2)
+    many, *_ = _sense(centres, np.tile(yaw, 8))
+    np.testing.assert_allclose(many.reshape(8, 25, 8), np.broadcast_to(alone, (8, 25, 8)),
+                               atol=1e-9 * max(spread, 1.0))
+    assert np.sum(alone < 0.1) > 5
 
 
 @pytest.mark.parametrize("n, side", [(2, 0.2), (300, 3.0), (1000, 1.0), (500, 1e4)])
@@ -135,8 +138,8 @@ def test_grid_finds_the_pairs_of_the_kd_tree(n, side):
 
 def test_sense_small_and_refused_scenes():
     for n in (0, 1):
-        (a, *_), (b, *_) = _both(np.zeros((n, 2)), np.zeros(n), 0.1, WALLS)
-        _same(a, b)
+        a, *_ = _sense(np.zeros((n, 2)), np.zeros(n), 0.1)
+        assert a.shape == (n, 8) and np.all(a == 0.1)
     xpos, xmat, xquat = _bodies(np.array([[0.0, 0.0], [np.nan, 0.0]]), np.zeros(2))
     sp, sq = ir_site_frames()
     ids = np.arange(2, dtype=np.int64)
@@ -146,68 +149,42 @@ def test_sense_small_and_refused_scenes():
                              np.empty((2, 8, 2)), out)
 
 
-def test_planar_kernels_equal_the_numpy_step():
-    rng = np.random.default_rng(10)
-    n, wmax, r, track = 500, 12.0, 0.016, 0.09
-    w = rng.uniform(-20, 20, (n, 2))
-    w[:5] = [[np.nan, 1.0], [1.0, np.inf], [-np.inf, -0.0], [0.0, -0.0], [12.0, -12.0]]
-    v, ctrl = np.empty(n), np.zeros(3 * n)
-    kernels.planar_wheels(w, wmax, r, track, v, ctrl)
-    wc = np.minimum(np.maximum(w, -wmax), wmax)
-    _same(v, r * (wc[:, 0] + wc[:, 1]) / 2)
-    _same(ctrl[2::3], r * (wc[:, 1] - wc[:, 0]) / track)
-    qpos = rng.uniform(-50, 50, 3 * n)
-    kernels.planar_ctrl(v, qpos, ctrl)
-    _same(ctrl[0::3], v * np.cos(qpos[2::3]))
-    _same(ctrl[1::3], v * np.sin(qpos[2::3]))
+def test_planar_kernels_by_hand():
+    """r = 0.016 m, track 0.09 m, limit 12 rad/s: v = r (wl + wr) / 2, omega = r (wr - wl)
+    / track of the clipped speeds, into the actuators ``act`` (any order); NaN stays NaN;
+    then v cos(yaw), v sin(yaw) at the joints ``q``."""
+    r, track, wmax = 0.016, 0.09, 12.0
+    w = np.array([[1.0, 3.0], [20.0, -20.0], [np.nan, 1.0], [-0.0, 0.0]])
+    act = np.array([[9, 10, 11], [0, 1, 2], [3, 4, 5], [6, 7, 8]], dtype=np.int64)
+    v, ctrl = np.empty(4), np.full(12, 7.0)
+    kernels.planar_wheels(w, wmax, r, track, act, v, ctrl)
+    assert v[0] == pytest.approx(0.032) and ctrl[11] == pytest.approx(0.016 * 2 / 0.09)
+    assert v[1] == 0.0 and ctrl[2] == pytest.approx(-0.016 * 24 / 0.09)
+    assert np.isnan(v[2]) and np.isnan(ctrl[5])
+    assert v[3] == 0.0 and ctrl[8] == 0.0
+    q = np.array([[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11]], dtype=np.int64)
+    qpos = np.zeros(12)
+    qpos[[2, 5, 8, 11]] = [np.pi / 2, 0.0, 0.0, np.pi]
+    kernels.planar_ctrl(v, qpos, q, act, ctrl)
+    assert ctrl[9] == pytest.approx(0.0, abs=1e-17) and ctrl[10] == pytest.approx(0.032)
+    assert ctrl[0] == 0.0 and ctrl[1] == 0.0
+    assert ctrl[6] == -0.0 or ctrl[6] == 0.0
 
 
-def test_poses_kernel_wraps_the_yaw_as_numpy():
-    rng = np.random.default_rng(12)
-    yaw = np.concatenate([rng.uniform(-10, 10, 3000), rng.uniform(-1e6, 1e6, 300),
-                          [np.pi, -np.pi, 3 * np.pi, 0.0, -0.0, 1e300, -1e-300, np.inf,
-                           np.nan, np.nextafter(np.pi, 0), np.nextafter(-np.pi, 0)]])
+def test_poses_kernel_wraps_the_yaw_into_minus_pi_to_pi():
+    """x, y copied from their addresses; yaw wrapped as ``(yaw + pi) % (2 pi) - pi`` (the
+    sign of the divisor): pi and -pi read -pi, 3 pi/2 reads -pi/2, 1e6 reads its
+    remainder, NaN and inf read NaN."""
+    yaw = np.array([0.5, np.pi, -np.pi, 1.5 * np.pi, -2.5 * np.pi, 1e6, np.inf, np.nan, -0.0])
     n = len(yaw)
-    qpos = rng.normal(size=3 * n + 5)
-    q = rng.permutation(3 * n + 5)[:3 * n].reshape(n, 3).astype(np.int64)
+    qpos = np.arange(3.0 * n + 2)
+    q = (np.arange(3 * n).reshape(n, 3) + 2).astype(np.int64)
     qpos[q[:, 2]] = yaw
     out = np.empty((n, 3))
     with np.errstate(invalid="ignore"):
         kernels.poses(qpos, q, out)
-        ref = qpos[q]
-        ref[:, 2] = (ref[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    _same(out, ref)
-
-
-OBSTACLES = ({"kind": "box", "pos": (0.2, -0.15), "size": (0.06, 0.1)},
-             {"kind": "cylinder", "pos": (-0.2, 0.2), "radius": 0.07})
-
-
-@pytest.mark.parametrize("fidelity, objects", [("planar", False), ("wheeled", False),
-                                               ("planar", True)])
-def test_world_with_kernels_equals_the_numpy_world(fidelity, objects):
-    """Two worlds from one seed, the same wheel speeds (beyond the limits too), one on the
-    kernels and one on the numpy paths: the same state and readings, tick after tick."""
-    items = ()
-    if objects:
-        items = (check_item("t.toml", "objects.items[0]",
-                            {"kind": "box", "pos": [0.0, -0.3], "size": [0.1, 0.06, 0.04],
-                             "mass": 0.6, "yaw": 0.4}),)
-    cfg = WorldConfig(n_robots=40, fidelity=fidelity, arena_size=(1.0, 1.0),
-                      obstacles=OBSTACLES, objects=items, ir_range=0.08)
-    a, b = World(cfg, np.random.default_rng(1)), World(cfg, np.random.default_rng(1))
-    b.kernels = False
-    assert getattr(a, "_packed", False) == (fidelity == "planar" and not objects)
-    rng = np.random.default_rng(11)
-    hits = 0
-    for _ in range(12):
-        speeds = rng.uniform(-1.5, 1.5, (40, 2)) * a.max_wheel_speed
-        a.step(speeds)
-        b.step(speeds)
-        _same(a.data.qpos, b.data.qpos)
-        _same(a.data.ctrl, b.data.ctrl)
-        _same(a.poses, b.poses)
-        ra, rb = a.ir_ranges(), b.ir_ranges()
-        _same(ra, rb)
-        hits += int(np.sum(ra < cfg.ir_range))
-    assert hits > 100
+    assert np.array_equal(out[:, 0], qpos[q[:, 0]]) and np.array_equal(out[:, 1], qpos[q[:, 1]])
+    want = [0.5, -np.pi, -np.pi, -0.5 * np.pi, -0.5 * np.pi, math.remainder(1e6, 2 * math.pi)]
+    np.testing.assert_allclose(out[:6, 2], want, rtol=0, atol=1e-9)
+    assert np.all(np.isnan(out[6:8, 2])) and out[8, 2] == 0.0
+    assert np.all((out[:6, 2] >= -np.pi) & (out[:6, 2] < np.pi))

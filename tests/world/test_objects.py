@@ -84,7 +84,7 @@ def test_robots_are_placed_clear_of_objects_and_see_them_like_the_rangefinder(fi
     for _ in range(3 if fidelity == "planar" else 1):
         if fidelity == "planar":
             world.step(rng.uniform(-1, 1, (30, 2)) * world.max_wheel_speed)
-        fast, ref = world.ir_ranges_fast(), world.ir_ranges_mujoco()
+        fast, ref = world.ir_ranges(), world.ir_ranges_mujoco()
         np.testing.assert_allclose(fast, ref, atol=1e-6, rtol=0)
         hits += int(np.sum(ref < cfg.ir_range))
     assert hits > 0

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.world import World, WorldConfig
-from swarm_mj.world.ir_sites import pose_sites, pose_sites_z
+from swarm_mj.world import kernels
 
 
 def _world(fidelity, n=40, seed=3):
@@ -69,19 +69,14 @@ def test_pose_sites_is_mujocos_arithmetic_for_any_yaw():
                            np.arange(-4, 5) * np.pi / 2])  # and axis-aligned rays
     site = [mujoco.mj_name2id(full, mujoco.mjtObj.mjOBJ_SITE, f"r0_ir{k}") for k in range(8)]
     body = world._body[0]
+    org, dirs = np.empty((1, 8, 2)), np.empty((1, 8, 2))
     for yaw in yaws:
         fdata.qpos[:] = (0.123, -0.31, yaw)
         mujoco.mj_kinematics(full, fdata)
-        org, dirs = pose_sites(fdata.xpos[[body]], fdata.xmat[[body]], fdata.xquat[[body]],
-                               full.site_pos[site], full.site_quat[site])
+        kernels.pose_sites(fdata.xpos, fdata.xmat, fdata.xquat, np.array([body]),
+                           full.site_pos[site], full.site_quat[site], org, dirs)
         assert np.array_equal(org[0], fdata.site_xpos[site][:, :2])
         assert np.array_equal(dirs[0], fdata.site_xmat[site][:, [2, 5]])
-        # the z-rotation form World uses: the same bits (signs of zeros included)
-        org_z, dirs_z = pose_sites_z(fdata.xpos[[body]], fdata.xmat[[body]],
-                                     fdata.xquat[[body]], full.site_pos[site],
-                                     full.site_quat[site])
-        assert np.array_equal(org_z.view(np.int64), org.view(np.int64))
-        assert np.array_equal(dirs_z.view(np.int64), dirs.view(np.int64))
 
 
 def test_the_physics_model_has_no_visual_only_geoms():
@@ -90,35 +85,3 @@ def test_the_physics_model_has_no_visual_only_geoms():
     robot_geoms = [g for g in range(m.ngeom) if m.body_weldid[m.geom_bodyid[g]] != 0]
     assert len(robot_geoms) == 10 and m.nsite == 0
     assert all(m.geom_contype[g] or m.geom_conaffinity[g] for g in robot_geoms)
-
-
-def test_packed_planar_step_equals_the_indexed_one():
-    """``World.step`` (planar) writes the controls through (N, 3) views when robot i's joints
-    and actuators sit at 3i..3i+2; the indexed path it replaces gives the same bits."""
-    a, b = _world("planar", n=30, seed=4), _world("planar", n=30, seed=4)
-    assert a._packed
-    b._packed = False
-    speeds = np.random.default_rng(3).uniform(-1, 1, (30, 2)) * a.max_wheel_speed
-    for _ in range(20):
-        a.step(speeds)
-        b.step(speeds)
-        assert np.array_equal(a.data.qpos, b.data.qpos)
-        assert np.array_equal(a.data.ctrl, b.data.ctrl)
-
-
-def test_rows_select_the_same_rows_as_the_ids():
-    """``World`` reads robot bodies and shells through ``_rows``: a slice where the ids are
-    evenly spaced (a view), the ids otherwise; either way the same rows in the same order."""
-    from swarm_mj.world.world import _rows
-
-    a = np.arange(60.0).reshape(20, 3)
-    for ids in ([5], [2, 5, 8, 11], [1, 2, 3], [3, 2, 1], [1, 2, 4], [4, 4]):
-        ids = np.array(ids)
-        rows = _rows(ids)
-        assert np.array_equal(a[rows], a[ids])
-        assert isinstance(rows, slice) == (len(ids) > 1 and ids[1] > ids[0]
-                                           and len(set(np.diff(ids))) == 1)
-    for fidelity in ("planar", "wheeled"):
-        world = _world(fidelity, n=12)
-        assert isinstance(world._body_rows, slice) and isinstance(world._shell_rows, slice)
-        assert np.array_equal(world.data.xpos[world._body_rows], world.data.xpos[world._body])

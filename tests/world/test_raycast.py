@@ -1,5 +1,5 @@
-"""IR sensing: distances to a wall; the culled ray cast against MuJoCo's rangefinder and
-against the per-ray reference."""
+"""IR sensing: distances to a wall and to another robot computed by hand; the culled ray
+cast (``World.ir_ranges``) against MuJoCo's rangefinders, the oracle."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from swarm_mj.world import World, WorldConfig, raycast
+from swarm_mj.world import World, WorldConfig
 
 
 def _set_pose(world: World, i: int, x: float, y: float, yaw: float) -> None:
@@ -20,12 +20,12 @@ def _set_pose(world: World, i: int, x: float, y: float, yaw: float) -> None:
 @pytest.mark.parametrize("gap", [0.0123, 0.03, 0.049])
 def test_sensor_facing_wall(fidelity, gap):
     cfg = WorldConfig(n_robots=1, fidelity=fidelity, arena_size=(1.0, 1.0))
-    for mode in ("fast", "mujoco"):
-        world = World(WorldConfig(**{**cfg.__dict__, "ir_mode": mode}), np.random.default_rng(0))
+    world = World(cfg, np.random.default_rng(0))
+    for read in (world.ir_ranges, world.ir_ranges_mujoco):
         k = 0  # ir0 at +18 deg: yaw -18 deg points it along +x, at the east wall
         x = 0.5 - world.robot_radius - gap
         _set_pose(world, 0, x, 0.1, -world.ir_angles[k])
-        r = world.ir_ranges()
+        r = read()
         assert r[0, k] == pytest.approx(gap, abs=1e-3)
         # every sensor: the analytic distance to the east wall along its ray (or nothing)
         theta = -world.ir_angles[k] + world.ir_angles
@@ -36,10 +36,27 @@ def test_sensor_facing_wall(fidelity, gap):
 
 
 def test_nothing_seen_reads_ir_range():
-    world = World(WorldConfig(n_robots=1, walls=False, ir_mode="mujoco", ir_range=0.08),
+    world = World(WorldConfig(n_robots=1, walls=False, ir_range=0.08),
                   np.random.default_rng(0))
+    assert np.all(world.ir_ranges_mujoco() == 0.08)
     assert np.all(world.ir_ranges() == 0.08)
-    assert np.all(world.ir_ranges_fast() == 0.08)
+
+
+@pytest.mark.parametrize("gap", [0.001, 0.004, 0.021, 0.049])
+def test_a_robot_in_front_reads_the_gap_between_the_shells(gap):
+    """Two robots on the x axis, ir0 of robot 0 pointing along +x at robot 1: its ray
+    starts on robot 0's rim, (x0 + R, 0), and meets robot 1's shell at x1 - R; the reading
+    is the gap between the shells (by hand), and robot 1's ir0 (pointing away) sees
+    nothing."""
+    world = World(WorldConfig(n_robots=2, walls=False, ir_range=0.05),
+                  np.random.default_rng(0))
+    R = world.robot_radius
+    x1 = 2 * R + gap
+    _set_pose(world, 0, 0.0, 0.0, -world.ir_angles[0])
+    _set_pose(world, 1, x1, 0.0, -world.ir_angles[0])
+    for r in (world.ir_ranges(), world.ir_ranges_mujoco()):
+        assert r[0, 0] == pytest.approx(gap, abs=1e-9)
+        assert r[1, 0] == 0.05
 
 
 OBSTACLES = (
@@ -59,53 +76,7 @@ def test_fast_matches_rangefinder(fidelity, seed):
         speeds = np.random.default_rng(seed + 10).uniform(-1, 1, (50, 2)) * world.max_wheel_speed
         for _ in range(10):
             world.step(speeds)
-    fast = world.ir_ranges_fast()
+    fast = world.ir_ranges()
     ref = world.ir_ranges_mujoco()
     assert np.sum(ref < cfg.ir_range) > 100  # a dense scene: many rays hit
     np.testing.assert_allclose(fast, ref, atol=1e-6, rtol=0)
-
-
-def test_cast_matches_reference():
-    rng = np.random.default_rng(3)
-    n, s = 40, 8
-    centres = rng.uniform(-0.4, 0.4, (n, 2))
-    ang = rng.uniform(-np.pi, np.pi, (n, s))
-    dirs = np.stack([np.cos(ang), np.sin(ang)], -1)
-    origins = centres[:, None, :] + 0.054 * dirs
-    rects = np.array([[0.45, -0.5, 0.5, 0.5], [-0.1, -0.1, 0.0, 0.05]])
-    circles = np.array([[0.2, 0.2, 0.05]])
-    a = raycast.cast(origins, dirs, centres, 0.054, 0.1, rects, circles)
-    b = raycast.cast_reference(origins, dirs, centres, 0.054, 0.1, rects, circles)
-    np.testing.assert_allclose(a, b, atol=1e-12)
-    assert np.sum(a < 0.1) > 20
-
-
-def _cast_unculled(origins, dirs, centres, radius, max_range, rects, circles):
-    """cast() as it was before the wall/obstacle culling: every ray against every shape."""
-    d = dirs / np.linalg.norm(dirs, axis=-1, keepdims=True)
-    out = np.full(origins.shape[:2], np.inf)
-    t = raycast._ray_rect(origins[:, :, None, :], d[:, :, None, :], rects[:, :2], rects[:, 2:])
-    out = np.minimum(out, t.min(axis=-1))
-    t = raycast._ray_circle(origins[:, :, None, :], d[:, :, None, :], circles[:, :2],
-                            circles[:, 2])
-    out = np.minimum(out, t.min(axis=-1))
-    robots = raycast.cast(origins, dirs, centres, radius, max_range)
-    return np.minimum(np.minimum(out, max_range), robots)
-
-
-@pytest.mark.parametrize("seed", range(5))
-def test_culling_changes_nothing(seed):
-    rng = np.random.default_rng(seed)
-    n, s, r = 200, 8, 0.054
-    centres = rng.uniform(-1.0, 1.0, (n, 2))
-    ang = rng.uniform(-np.pi, np.pi, (n, s))
-    ang[:10] = 0.0  # axis-parallel rays
-    ang[10:20] = np.pi / 2
-    dirs = np.stack([np.cos(ang), np.sin(ang)], -1)
-    origins = centres[:, None, :] + r * dirs
-    rects = np.array([[-1.1, -1.1, 1.1, -1.05], [-1.1, 1.05, 1.1, 1.1], [-1.1, -1.1, -1.05, 1.1],
-                      [1.05, -1.1, 1.1, 1.1], [0.1, 0.1, 0.3, 0.2]])
-    circles = np.array([[-0.5, 0.5, 0.1], [0.5, -0.5, 0.2]])
-    a = raycast.cast(origins, dirs, centres, r, 0.1, rects, circles)
-    b = _cast_unculled(origins, dirs, centres, r, 0.1, rects, circles)
-    assert a.tobytes() == b.tobytes()
