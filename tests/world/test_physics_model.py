@@ -9,8 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from swarm_mj.world import World, WorldConfig
-from swarm_mj.world import kernels
+from swarm_mj.world import World, WorldConfig, kernels
 
 
 def _world(fidelity, n=40, seed=3):
