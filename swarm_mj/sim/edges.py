@@ -3,9 +3,8 @@ links, between the growth and the motion controller: the pairs that carry spring
 connections between linked robots, the closing links' pulls, and the one-hop floods of the
 structure flag and the recruiters' call, and whether a port type can still make a link.
 No MuJoCo. :func:`spring_edges`, :func:`floods` and :func:`open_pairs_left` run the
-compiled kernels of :mod:`swarm_mj.sim.kernels`; the numpy functions they stand for
-(:func:`motion_edges` with :func:`linked_edges`; :func:`flood_flags`, :func:`callers_of`
-and :func:`flood_calls`; :func:`open_pairs_left_numpy`) stay beside them as references.
+compiled kernels of :mod:`swarm_mj.sim.kernels` (tests/controller/test_tick_kernels.py
+checks them on cases worked by hand and against ``np.unique`` / ``np.isin``).
 
 Conventions: ``edges`` (E, 2) int rows i < j, sorted (``Graph.edges``); ``links`` (L, 3)
 int rows ``(parent, child, port)`` (``Growth.links``); N robots.
@@ -56,71 +55,24 @@ def closing_pull_pairs(edges: np.ndarray, inside: np.ndarray, in_state: np.ndarr
     return rows.astype(np.int64).reshape(-1, 3)
 
 
-def motion_edges(edges: np.ndarray, links: np.ndarray) -> np.ndarray:
-    """The pairs (M, 2), i < j, sorted, that carry springs: every connection, and every
-    link even when its connection is lost (linked robots keep tabs on each other)."""
-    if len(links) == 0:
-        return edges
-    both = np.concatenate([edges, links[:, :2].astype(np.int64)])
-    m = int(both.max()) + 1
-    e = np.asarray(edges)
-    if len(e) > 1 and e.dtype == np.int64 and e.ndim == 2:
-        key = e[:, 0] * m + e[:, 1]
-        if bool(np.all(e[:, 0] < e[:, 1])) and bool(np.all(key[1:] > key[:-1])):
-            # sorted distinct rows i < j (the graph's connections): insert the links that
-            # are not among them; the same rows as unique_pairs(both, m)
-            a, b = both[len(e):, 0], both[len(e):, 1]
-            extra = np.unique(np.minimum(a, b) * m + np.maximum(a, b))
-            pos = np.searchsorted(key, extra)
-            hit = key[np.minimum(pos, len(key) - 1)] == extra
-            key = np.insert(key, pos[~hit], extra[~hit])
-            return np.stack([key // m, key % m], axis=1)
-    return unique_pairs(both, m)
-
-
-def flood_flags(flags: np.ndarray, edges: np.ndarray, seed: int) -> np.ndarray:
-    """One hop of the connected-component flag: a robot holds it this tick if it is the
-    seed or a connection held it last tick. ``flags`` (N,) bool, ``edges`` (E, 2)."""
-    new = np.zeros_like(flags)
-    new[seed] = True
-    if len(edges):
-        new[edges[:, 0]] |= flags[edges[:, 1]]
-        new[edges[:, 1]] |= flags[edges[:, 0]]
-    return new
-
-
 #: Call hop count of a robot that no call reached.
 NO_CALL = 1 << 20
-
-
-def flood_calls(calls: np.ndarray, edges: np.ndarray, callers: np.ndarray) -> np.ndarray:
-    """One hop of the recruiters' call: 0 on a robot with an open output port in the
-    structure, else 1 + the lowest count among its connections last tick (capped at
-    :data:`NO_CALL`). ``calls`` (N,) int, ``edges`` (E, 2), ``callers`` (N,) bool."""
-    new = np.full_like(calls, NO_CALL)
-    if len(edges):
-        np.minimum.at(new, edges[:, 0], calls[edges[:, 1]] + 1)
-        np.minimum.at(new, edges[:, 1], calls[edges[:, 0]] + 1)
-    new = np.minimum(new, NO_CALL)
-    new[callers] = 0
-    return new
-
-
-def callers_of(inside: np.ndarray, silent: np.ndarray, out_state: np.ndarray) -> np.ndarray:
-    """(N,) bool: the robots that call: in the structure (``inside`` (N,) bool), not
-    ``silent`` (N,) bool, with an open output port (``out_state`` (N, P))."""
-    callers = np.zeros(len(inside), dtype=bool)
-    members = np.flatnonzero(inside & ~silent)
-    callers[members[np.any(out_state[members] == OPEN, axis=1)]] = True
-    return callers
 
 
 def floods(flags: np.ndarray, calls: np.ndarray, radio: np.ndarray, seed: int,
            inside: np.ndarray, silent: np.ndarray,
            out_state: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(flood_flags(flags, radio, seed), flood_calls(calls, radio, callers), callers)``
-    with ``callers = callers_of(inside, silent, out_state)``, by one kernel. ``flags``,
-    ``inside``, ``silent`` (N,) bool, ``calls`` (N,) int, ``radio`` (E, 2) int."""
+    """One hop of the connected-component flag and of the recruiters' call, and who calls:
+    ``(flags (N,) bool, calls (N,) int64, callers (N,) bool)``, by one kernel
+    (``kernels.floods``).
+
+    A robot holds the flag this tick if it is the seed or a connection held it last tick
+    (of a robot's rows in ``radio`` (E, 2) as first end, then as second end, the last one
+    decides, as numpy's buffered ``new[radio[:, 0]] |= flags[radio[:, 1]]`` did). The
+    callers are the robots in the structure (``inside`` (N,) bool), not ``silent`` (N,)
+    bool, with an open output port (``out_state`` (N, P)); a caller's call count is 0,
+    any other robot's 1 + the lowest count among its connections last tick (``calls``
+    (N,) int), capped at :data:`NO_CALL`."""
     return kernels.floods(
         np.ascontiguousarray(flags, dtype=bool), np.ascontiguousarray(calls, dtype=np.int64),
         np.ascontiguousarray(radio, dtype=np.int64).reshape(-1, 2), int(seed),
@@ -129,39 +81,32 @@ def floods(flags: np.ndarray, calls: np.ndarray, radio: np.ndarray, seed: int,
 
 
 def spring_edges(near: np.ndarray, tied: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(pairs, linked)``: ``pairs = motion_edges(near, tied)`` and
-    ``linked_edges(pairs, tied, n)``, by one merge in a kernel when ``near`` (E, 2) are
-    sorted distinct int64 rows i < j (the graph's connections) and ``tied`` (K, 3) is not
-    empty, else by those two functions."""
-    if len(tied) and isinstance(near, np.ndarray) and near.dtype == np.int64 \
-            and near.ndim == 2 and near.shape[1] == 2:
-        ok, pairs, linked = kernels.spring_pairs(
-            np.ascontiguousarray(near), np.ascontiguousarray(tied, dtype=np.int64))
-        if ok:
-            return pairs, linked
-    pairs = motion_edges(near, tied)
-    return pairs, linked_edges(pairs, tied, n)
-
-
-def open_pairs_left_numpy(inside: np.ndarray, silent: np.ndarray, in_state: np.ndarray,
-                          out_state: np.ndarray, closing: np.ndarray) -> bool:
-    """Whether some port type has an open output port on a live robot in the structure
-    (``inside``, ``silent`` (N,) bool; ``in_state``, ``out_state`` (N, P)) and an open
-    input port on a live robot outside it -- inside it, for a closing port type
-    (``closing`` (P,) bool): a link can still be made."""
-    live = ~silent[:, None]
-    # = np.any((out_state == OPEN) & inside[:, None] & live, axis=0), on the few rows
-    recruiters = np.any(out_state[inside & ~silent] == OPEN, axis=0)
-    acceptors = np.any((in_state == OPEN) & ~inside[:, None] & live, axis=0)
-    # a closing port type links two robots of the structure (swarm_mj.growth.closing)
-    acceptors = np.where(
-        closing, np.any(in_state[inside & ~silent] == OPEN, axis=0), acceptors & ~closing)
-    return bool(np.any(recruiters & acceptors))
+    """``(pairs (M, 2) int64, linked (M,) bool)``: the pairs i < j, sorted, that carry
+    springs: every connection ``near`` (E, 2), and every tied pair of ``tied`` (K, 3) (the
+    links, half links and closing pulls: linked robots keep tabs on each other even when
+    their connection is lost), ``linked`` saying which are tied; by one merge in a kernel
+    (``kernels.spring_pairs``). Without tied pairs, ``near`` itself and no links. ``near``
+    that are not sorted distinct rows i < j are made so first."""
+    if not len(tied):
+        return near, np.zeros(len(near), dtype=bool)
+    tied = np.ascontiguousarray(tied, dtype=np.int64)
+    e = np.asarray(near)
+    ok, pairs, linked = kernels.spring_pairs(np.ascontiguousarray(e, dtype=np.int64)
+                                             .reshape(-1, 2), tied)
+    if not ok:
+        m = max(int(n), int(e.max()) + 1 if e.size else 0, int(tied[:, :2].max()) + 1)
+        e = unique_pairs(e.astype(np.int64).reshape(-1, 2), m)
+        ok, pairs, linked = kernels.spring_pairs(e[e[:, 0] != e[:, 1]], tied)
+    return pairs, linked
 
 
 def open_pairs_left(inside: np.ndarray, silent: np.ndarray, in_state: np.ndarray,
                     out_state: np.ndarray, closing: np.ndarray) -> bool:
-    """:func:`open_pairs_left_numpy` by a kernel (the same answer)."""
+    """Whether some port type has an open output port on a live robot in the structure
+    (``inside``, ``silent`` (N,) bool; ``in_state``, ``out_state`` (N, P)) and an open
+    input port on a live robot outside it -- inside it, for a closing port type
+    (``closing`` (P,) bool; :mod:`swarm_mj.growth.closing`): a link can still be made.
+    By a kernel (``kernels.open_pairs_left``)."""
     return bool(kernels.open_pairs_left(
         np.ascontiguousarray(inside, dtype=bool), np.ascontiguousarray(silent, dtype=bool),
         np.ascontiguousarray(in_state, dtype=np.int8),

@@ -1,10 +1,10 @@
 """Compiled kernels of the tick's bookkeeping (the stages of :mod:`swarm_mj.sim.stages`):
 the floods of the structure flag and the recruiters' call, the spring pairs and their
-linked flags, the settled test and the flock's centre. Each gives exactly what the numpy
-function it stands for gives (:mod:`swarm_mj.sim.edges`, the growth stage's settled test
-and :meth:`swarm_mj.sim.camera.Camera.centre`); the numpy versions stay as the references
-(``tests/controller/test_tick_kernels.py``). The robot-local stop's kernel is the
-controller's: :mod:`swarm_mj.controller.local_stop_kernels`.
+linked flags, the settled test and the flock's centre (called through
+:mod:`swarm_mj.sim.edges`, the growth stage's settled test and
+:meth:`swarm_mj.sim.camera.Camera.centre`; ``tests/controller/test_tick_kernels.py`` checks
+them on cases worked by hand). The robot-local stop's kernel is the controller's:
+:mod:`swarm_mj.controller.local_stop_kernels`.
 
 Conventions as in :mod:`swarm_mj.sim.edges`: ``edges`` (E, 2) int64 rows i < j;
 ``links`` (L, 3) int64 rows ``(parent, child, port)``; N robots; P ports.
@@ -20,10 +20,12 @@ import numpy as np
 def floods(flags, calls, radio, seed, inside, silent, out_state, open_code, no_call):
     """One hop of the flag and of the call, and who calls.
 
-    ``flood_flags(flags, radio, seed)``, the callers (inside, not silent, an open output
-    port) and ``flood_calls(calls, radio, callers)``. ``flood_flags``'s
-    ``new[edges[:, 0]] |= flags[edges[:, 1]]`` is buffered: of the rows that share an
-    index, the last one's value is the one kept, as here.
+    The flag (the seed, or a connection held it last tick), the callers (inside, not
+    silent, an open output port) and the call hop counts (0 on a caller, else 1 + the
+    lowest among the connections, capped at ``no_call``); see
+    :func:`swarm_mj.sim.edges.floods`. Of a robot's rows as first end (then as second
+    end), the last one decides its flag, as the buffered numpy
+    ``new[edges[:, 0]] |= flags[edges[:, 1]]`` of the first form did.
 
     Args:
         flags: (N,) bool; calls: (N,) int64; radio: (E, 2) int64; seed: the seed robot.
@@ -71,8 +73,8 @@ def floods(flags, calls, radio, seed, inside, silent, out_state, open_code, no_c
 
 @numba.njit(cache=True)
 def spring_pairs(near, tied):
-    """``(ok, pairs (M, 2) int64, linked (M,) bool)``: ``motion_edges(near, tied)`` and
-    ``linked_edges(pairs, tied, n)`` in one merge.
+    """``(ok, pairs (M, 2) int64, linked (M,) bool)``: the spring pairs of
+    :func:`swarm_mj.sim.edges.spring_edges` and which are tied, in one merge.
 
     ``ok`` is False (and the rest empty) unless ``near`` (E, 2) are sorted distinct rows
     ``0 <= i < j`` and ``tied`` (K, 3) is not empty: the pairs are then ``near`` with the

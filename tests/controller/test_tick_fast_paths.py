@@ -10,7 +10,7 @@ from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels
 from swarm_mj.controller.flock import FlockController, directed_edges
 from swarm_mj.controller.local_stop import shorter_than
 from swarm_mj.growth.neighbourhood import unique_pairs
-from swarm_mj.sim.edges import linked_edges, motion_edges
+from swarm_mj.sim.edges import linked_edges
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -29,7 +29,7 @@ def test_shorter_than_matches_hypot(seed):
 
 
 @pytest.mark.parametrize("seed", range(10))
-def test_linked_and_motion_edges_match_isin_and_unique(seed):
+def test_linked_edges_match_isin(seed):
     rng = np.random.default_rng(seed)
     n = int(rng.integers(2, 60))
     edges = unique_pairs(rng.integers(0, n, (int(rng.integers(0, 3 * n)), 2)), n)
@@ -37,15 +37,11 @@ def test_linked_and_motion_edges_match_isin_and_unique(seed):
     links = rng.integers(0, n, (int(rng.integers(0, 8)), 3))
     if len(edges) and len(links):
         links[0, :2] = edges[rng.integers(len(edges))][::-1]  # a link over a connection
-    both = np.concatenate([edges, links[:, :2].astype(np.int64)])
-    want = edges if not len(links) else unique_pairs(both, int(both.max()) + 1)
-    got = motion_edges(edges, links)
-    assert got.dtype == want.dtype and np.array_equal(got, want)
     a, b = links[:, 0], links[:, 1]
-    keys = got[:, 0] * n + got[:, 1]
-    ref = (np.isin(keys, np.minimum(a, b) * n + np.maximum(a, b)) if len(links) and len(got)
-           else np.zeros(len(got), dtype=bool))
-    assert np.array_equal(linked_edges(got, links, n), ref)
+    keys = edges[:, 0] * n + edges[:, 1]
+    ref = (np.isin(keys, np.minimum(a, b) * n + np.maximum(a, b)) if len(links) and len(edges)
+           else np.zeros(len(edges), dtype=bool))
+    assert np.array_equal(linked_edges(edges, links, n), ref)
 
 
 def test_unicycle_to_wheels_matches_reduction():
