@@ -1,7 +1,7 @@
 """Compiled kernel of the robot-local stop rule: one tick of
-:meth:`~swarm_mj.controller.local_stop.LocalStop.update` (its numpy version,
-``LocalStop.update_numpy``, is the reference: ``tests/controller/test_tick_kernels.py``).
-numba, ``cache=True``, no ``fastmath``.
+:meth:`~swarm_mj.controller.local_stop.LocalStop.update` (the rule and its signatures:
+:mod:`swarm_mj.controller.local_stop`; cases worked by hand in
+``tests/controller/test_local_stop.py``). numba, ``cache=True``, no ``fastmath``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ _S31 = np.uint64(31)
 
 @numba.njit(cache=True)
 def _mix(x, m):
-    """``local_stop._mix`` of one non-negative int: splitmix64's finaliser."""
+    """A 64-bit hash of one non-negative int (splitmix64's finaliser) with the multiplier
+    ``m``."""
     z = (np.uint64(x) + _ONE) * m
     z ^= z >> _S31
     z *= _MIX2
@@ -28,8 +29,9 @@ def _mix(x, m):
 
 @numba.njit(cache=True)
 def _shorter(dx, dy, lo2, hi2, limit):
-    """``local_stop.shorter_than`` of one vector: ``np.hypot(dx, dy) < limit``, decided by
-    the squared length outside ``[lo2, hi2]`` (``limit ** 2`` times ``1 -+ 1e-9``)."""
+    """``np.hypot(dx, dy) < limit`` for one vector, the same boolean, with ``np.hypot``
+    (slow) only where the squared length is within ``[lo2, hi2]`` (``limit ** 2`` times
+    ``1 -+ 1e-9``): elsewhere the squared length (relative error < 1e-15) decides."""
     q = dx * dx + dy * dy
     if q < lo2:
         return True
@@ -47,12 +49,12 @@ def local_stop_update(edges, links, in_state, out_state, pos, near_lo2, near_hi2
     Args:
         edges: (E, 2) int64; links: (L, 3) int64; in_state, out_state: (N, P) int8;
             pos: (N, 2) m.
-        near_lo2, near_hi2, near: the thresholds of ``shorter_than(..., near)``.
+        near_lo2, near_hi2, near: the thresholds of :func:`_shorter` for ``near`` (m).
         last_nbrs, last_mine: (N, 3) uint64, last_in, last_out (N, P) int8: last tick's
             signatures and ports, overwritten with this tick's; ``has_last``: there was a
             last tick (else every robot changed).
         track: (hold + 1, N, 2) ring of positions; ``ticks``: this tick's count (>= 1).
-        move_lo2, move_hi2, max_move: the thresholds of ``shorter_than(..., max_move)``.
+        move_lo2, move_hi2, max_move: the thresholds of :func:`_shorter` for ``max_move``.
         quiet: (N,) int64 quiet ticks, updated.
 
     Returns:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from swarm_mj.controller.local_stop import LocalStop, set_signature
+from swarm_mj.controller.local_stop import LocalStop
 
 EDGES = np.array([[0, 1], [1, 2]])
 LINKS = np.array([[0, 1, 0]])
@@ -48,11 +48,24 @@ def test_drift_counts_as_a_change_but_jitter_does_not():
     assert done[0] and done[1] and not done[2]
 
 
-def test_set_signature_ignores_order_and_tells_sets_apart():
-    a = set_signature(np.array([0, 0, 1]), np.array([5, 7, 5]), 2)
-    b = set_signature(np.array([1, 0, 0]), np.array([5, 7, 5]), 2)
-    c = set_signature(np.array([0, 0, 1]), np.array([5, 8, 5]), 2)
-    assert np.array_equal(a, b) and not np.array_equal(a[0], c[0]) and np.array_equal(a[1], c[1])
+def test_the_order_of_connections_and_links_is_no_change_but_a_partner_is():
+    """The same sets in another order (connections reversed, links listed the other way
+    round) keep every robot quiet; a link over another port to the same partner restarts its
+    two ends; the connection 0-1 swapped for 0-2 (the same counts for robot 0) restarts
+    all three."""
+    ls = LocalStop(3, hold_ticks=2, max_move=0.01)
+    links = np.array([[0, 1, 0], [1, 2, 1]])
+    for _ in range(3):
+        done = tick(ls, links=links)
+    assert done.all()
+    done = tick(ls, edges=np.array([[1, 2], [1, 0]]), links=links[::-1])
+    assert done.all()
+    done = tick(ls, links=np.array([[0, 1, 1], [1, 2, 1]]))  # 0-1 over port 1
+    assert done.tolist() == [False, False, True]
+    ls = LocalStop(3, hold_ticks=1, max_move=0.01)
+    tick(ls), tick(ls)
+    done = tick(ls, edges=np.array([[0, 2], [1, 2]]))
+    assert done.tolist() == [False, False, False]
 
 
 def test_connections_at_the_edge_of_the_range_do_not_count():

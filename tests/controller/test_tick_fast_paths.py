@@ -8,7 +8,7 @@ import pytest
 
 from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels
 from swarm_mj.controller.flock import FlockController, directed_edges
-from swarm_mj.controller.local_stop import shorter_than
+from swarm_mj.controller.local_stop_kernels import _shorter
 from swarm_mj.growth.neighbourhood import unique_pairs
 from swarm_mj.sim.edges import linked_edges
 
@@ -25,7 +25,9 @@ def test_shorter_than_matches_hypot(seed):
     dx[:5] = [np.nan, np.inf, -np.inf, 1e200, 0.0]
     dy[:5] = [0.0, 1.0, 0.0, 1e200, 0.0]
     for lim in (limit, np.inf, 0.0):
-        assert np.array_equal(shorter_than(dx, dy, lim), np.hypot(dx, dy) < lim)
+        lo2, hi2 = lim * lim * (1.0 - 1e-9), lim * lim * (1.0 + 1e-9)
+        got = [_shorter(x, y, lo2, hi2, lim) for x, y in zip(dx, dy, strict=True)]
+        assert np.array_equal(got, np.hypot(dx, dy) < lim)
 
 
 @pytest.mark.parametrize("seed", range(10))

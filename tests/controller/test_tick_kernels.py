@@ -1,12 +1,11 @@
 """The compiled kernels of the tick's bookkeeping (swarm_mj/sim/kernels.py) on cases worked
 by hand and against numpy's own ``np.unique`` / ``np.isin``: the floods of the flag and the
-call, the spring pairs and their linked flags, the settled test's open ports, the flock's
-centre, and the robot-local stop over sequences of ticks."""
+call, the spring pairs and their linked flags, the settled test's open ports, and the flock's
+centre (the robot-local stop's: tests/controller/test_local_stop.py)."""
 
 import numpy as np
 import pytest
 
-from swarm_mj.controller.local_stop import LocalStop
 from swarm_mj.growth import CLOSED, OPEN
 from swarm_mj.growth.neighbourhood import unique_pairs
 from swarm_mj.sim.edges import NO_CALL, floods, open_pairs_left, spring_edges
@@ -114,49 +113,6 @@ def test_open_pairs_left_by_hand():
     in_state[2, 0] = OPEN  # an open input port inside: a closing link can be made
     assert open_pairs_left(inside, quiet, in_state, out_state, closing)
     assert open_pairs_left(inside, quiet, in_state, out_state, plain)
-
-
-def local_stop_ticks(rng, n, ticks):
-    """A random sequence of local-stop inputs: connections, links and ports that change
-    now and then, positions that jitter, drift, and sit on the thresholds."""
-    pos = rng.uniform(0, 1, (n, 2))
-    edges = random_edges(rng, n)
-    links = np.zeros((0, 3), dtype=np.int64)
-    in_state = rng.integers(0, 3, (n, 2)).astype(np.int8)
-    out_state = rng.integers(0, 3, (n, 2)).astype(np.int8)
-    seq = []
-    for t in range(ticks):
-        if rng.random() < 0.3:
-            edges = random_edges(rng, n)
-        if rng.random() < 0.3:
-            links = rng.integers(0, n, (int(rng.integers(0, 5)), 3)).astype(np.int64)
-            links[:, 2] = rng.integers(0, 2, len(links))
-        if rng.random() < 0.2:
-            in_state = in_state.copy()
-            in_state[rng.integers(n), rng.integers(2)] = rng.integers(0, 3)
-        pos = pos + rng.normal(0, 0.002, (n, 2)) * (rng.random((n, 1)) < 0.5)
-        if t % 4 == 0 and n > 1:  # robot 1 at exactly 0.3 m (near) from robot 0
-            pos[1] = pos[0] + [0.3, 0.0]
-        seq.append((edges, links, in_state, out_state, pos.copy()))
-    return seq
-
-
-@pytest.mark.parametrize("seed", range(6))
-def test_local_stop_kernel_equals_the_numpy_update(seed):
-    rng = np.random.default_rng(300 + seed)
-    for hold, near in ((1, np.inf), (3, 0.3), (5, 0.3)):
-        n = int(rng.integers(1, 40))
-        a = LocalStop(n, hold, max_move=0.004, near=near, compiled=True)
-        b = LocalStop(n, hold, max_move=0.004, near=near, compiled=False)
-        done_any = False
-        for args in local_stop_ticks(rng, n, 30):
-            da, db = a.update(*args), b.update(*args)
-            assert da.dtype == db.dtype and np.array_equal(da, db)
-            assert np.array_equal(a.quiet, b.quiet)
-            for x, y in zip(a._last, b._last, strict=True):  # the signatures and ports
-                assert x.dtype == y.dtype and np.array_equal(x, y)
-            done_any |= bool(da.any())
-        assert done_any or n == 0
 
 
 def test_mean_xy_is_numpys_mean_over_the_rows():
