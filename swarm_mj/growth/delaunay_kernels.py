@@ -1,22 +1,20 @@
 """Compiled kernels (numba) of the flip-repaired Delaunay triangulation and of its graph.
 
-:func:`repair` is :meth:`DelaunayCache._repair <swarm_mj.growth.retriangulate.DelaunayCache>`
-as one loop per round: the same edges tested in the same rounds, the same independent
-flips chosen (the lowest claim on six triangles), the same triangles written into the same
-slots, the same failures in the same order of precedence. Every orientation and in-circle
-determinant is the numpy path's expression, term for term (no fused multiply-add: numba
-without ``fastmath``), so every sign and every margin test is the same for every input.
-The two sums of the last checks (the hull's turns, the triangles' areas) are numpy's
-pairwise summation, replayed (:func:`~swarm_mj.growth.pairwise_sum_kernels.pairwise_sum`). The
-one other operation is ``atan2`` of each hull turn, the C library's, as
-:func:`swarm_mj.fpmath.arctan2` computes it on the numpy path; the turns of a closed
-polygon add up to a multiple of 2 pi within ~1e-13, and the test asks whether that
-multiple is -1 with a tolerance of 1e-6, so the answer is the same.
+:func:`repair` runs Lawson's flips of :class:`~swarm_mj.growth.retriangulate.DelaunayCache`
+in rounds: every edge tested in the first round, then the edges of the triangles touched;
+independent flips chosen by the lowest claim on their six triangles; failures in a fixed
+order of precedence (:data:`WHY`). No fused multiply-add (numba without ``fastmath``),
+so every orientation and in-circle sign is the same on every CPU. The two sums of the
+last checks (the hull's turns, the triangles' areas) are numpy's pairwise summation,
+replayed (:func:`~swarm_mj.growth.pairwise_sum_kernels.pairwise_sum`), as the first (numpy)
+form of the repair summed them; ``atan2`` of each hull turn is the C library's. The turns
+of a closed polygon add up to a multiple of 2 pi within ~1e-13, and the test asks whether
+that multiple is -1 with a tolerance of 1e-6. The tests check the result against Qhull.
 
 :func:`pruned_graph` builds the pruned graph's arrays from the repaired triangulation in
 O(E) (per-vertex buckets, each sorted by insertion; degrees are ~6): the arrays that
 ``Graph._of_sorted_pairs`` gives for the same edges, the lengths computed as
-:func:`swarm_mj.growth.neighbourhood.pruned_delaunay` computes them.
+:func:`swarm_mj.growth.neighbourhood.pruned_delaunay` computes them on Qhull's edges.
 
 The arrays are the cache's: ``tri``, ``nbr``, ``opp`` (T, 3) int64, read flat (slot
 ``3 t + k``: the edge of triangle ``t`` opposite its vertex ``k``), vertex ``n`` the vertex

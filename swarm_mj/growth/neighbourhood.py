@@ -257,14 +257,6 @@ def unique_pairs(e: np.ndarray, m: int) -> np.ndarray:
     return np.stack([key // m, key % m], axis=1).astype(e.dtype)
 
 
-#: Below this many agents ``pruned_delaunay`` ignores a numpy-path cache
-#: (``DelaunayCache(compiled=False)``; measured on the bench's trial, wall time per call
-#: with the graph, best of 6 x 300 ticks on a loaded machine: 50 agents 0.52 ms with the
-#: flips, 0.46 ms with Qhull; 100: 0.44 / 0.64; 200: 1.1 / 1.3). The compiled cache is
-#: used at every size: 20 agents ~10 us per call with it, ~0.3-0.7 ms with Qhull.
-CACHE_MIN_AGENTS = 100
-
-
 def _length(d: np.ndarray) -> np.ndarray:
     """``np.linalg.norm(d, axis=1)`` of (E, 2) vectors, the same values (the sum of the
     two squares, then its square root) without numpy's slow reduction over a short axis."""
@@ -291,19 +283,11 @@ def pruned_delaunay(points: np.ndarray, cutoff: float,
     n = len(pts)
     if n < 2:
         return Graph(n, np.zeros((0, 2), dtype=np.int64))
-    if cache is not None and not cache.compiled and n < CACHE_MIN_AGENTS:
-        cache = None  # Qhull is as quick as the numpy flips for so few
-    if cache is not None and cache.compiled:
+    if cache is not None:
         pts = np.ascontiguousarray(pts)
-    if cache is not None and cache.update(pts):
-        cache.reused += 1
-        if cache.compiled:
+        if cache.update(pts):
+            cache.reused += 1
             return Graph._of_csr(n, *pruned_graph(pts, cache.tri, cache.nbr, n, float(cutoff)))
-        i, j = np.divmod(cache.edge_keys(), n)
-        x, y = pts[:, 0].copy(), pts[:, 1].copy()  # contiguous: quicker gathers
-        dx, dy = x[i] - x[j], y[i] - y[j]
-        keep = np.sqrt(dx * dx + dy * dy) <= cutoff  # = _length (the norm), the same values
-        return Graph._of_sorted_pairs(n, i[keep], j[keep])
     uniq, first, inverse = _unique_points(pts)
     m = len(uniq)
     if m >= 3:

@@ -3,7 +3,7 @@
 Robots move a little per tick, so the Delaunay triangulation of their new positions is
 last tick's with a few edges flipped (N = 1000 robots: ~36 flips per tick). Qhull rebuilds
 it from scratch (~2.3 ms at N = 1000); :class:`DelaunayCache` instead flips the edges that
-are no longer locally Delaunay (Lawson's algorithm, in vectorised rounds) and then checks,
+are no longer locally Delaunay (Lawson's algorithm, in rounds of independent flips) and then checks,
 with safety margins, that what it holds *is* the Delaunay triangulation of the new points:
 
 * the triangulation is kept on the sphere: the N points plus a vertex "at infinity" (index
@@ -30,8 +30,8 @@ triangles in one tick (robots in a row along a wall): the repair then goes half 
 and on from there (``_toward``, at most ``_SPLITS`` halvings deep); the intermediate
 triangulations are proved like any other, and only the last one counts.
 
-The repair runs as a compiled kernel (:mod:`.delaunay_kernels`) that makes the same flips
-as the numpy path ``_repair``, kept as the reference (``DelaunayCache(compiled=False)``).
+The repair runs as a compiled kernel (:func:`.delaunay_kernels.repair`); the tests check
+the graph it gives against Qhull's (``scipy.spatial.Delaunay``) tick after tick.
 
 Margins (``S`` = max(1, largest absolute coordinate), m): orientation determinants
 (twice the signed area) must exceed ``_TOL * S^2``; the in-circle determinant of a real
@@ -45,7 +45,6 @@ from __future__ import annotations
 import numpy as np
 
 import swarm_mj.growth.delaunay_kernels as delaunay_kernels
-from swarm_mj import fpmath
 
 #: Relative safety margin of every geometric test (Qhull's rounding is ~1e-15 S).
 _TOL = 1e-11
@@ -64,27 +63,6 @@ def _orient(pa, pb, pc):
             - (pb[:, 1] - pa[:, 1]) * (pc[:, 0] - pa[:, 0]))
 
 
-def _orient_at(x, y, a, b, c):
-    """:func:`_orient` of the points with indices a, b, c (K,) into the coordinates x, y
-    (M,)."""
-    xa, ya = x[a], y[a]
-    return (x[b] - xa) * (y[c] - ya) - (y[b] - ya) * (x[c] - xa)
-
-
-def _incircle_at(x, y, a, b, c, d):
-    """In-circle determinant of the points with indices d against counter-clockwise
-    (a, b, c), all (K,) into the coordinates x, y (M,), computed relative to d: ``(det,
-    l2)``, det > 0 when d is inside the circumcircle; l2 (K,) the largest squared distance
-    from d to a, b, c."""
-    xd, yd = x[d], y[d]
-    adx, ady = x[a] - xd, y[a] - yd
-    bdx, bdy = x[b] - xd, y[b] - yd
-    cdx, cdy = x[c] - xd, y[c] - yd
-    ad, bd, cd = adx * adx + ady * ady, bdx * bdx + bdy * bdy, cdx * cdx + cdy * cdy
-    det = ad * (bdx * cdy - cdx * bdy) + bd * (cdx * ady - adx * cdy) + cd * (adx * bdy - bdx * ady)
-    return det, np.maximum(np.maximum(ad, bd), cd)
-
-
 class DelaunayCache:
     """Last tick's Delaunay triangulation of ``n`` distinct points, on the sphere.
 
@@ -93,14 +71,9 @@ class DelaunayCache:
     opposite ``tri[t, k]``; ``opp[t, k]`` the slot of ``t`` in that neighbour. Counters
     ``reused``, ``rebuilt``, ``flips`` and ``rounds`` say how updates went, ``why`` why the
     last one needed Qhull (for tests and benchmarks).
-
-    ``compiled``: repair with the compiled kernel (:func:`.delaunay_kernels.repair`), which
-    does what the numpy path :meth:`_repair` does, to the last flip; False: the numpy path
-    (the reference).
     """
 
-    def __init__(self, compiled: bool = True):
-        self.compiled = bool(compiled)
+    def __init__(self):
         self.n = -1
         self.tri: np.ndarray | None = None
         self.nbr: np.ndarray | None = None
@@ -150,11 +123,6 @@ class DelaunayCache:
         self.tri = np.concatenate([tri, gtri])
         self.nbr = np.concatenate([nbr, gnbr])
         # opp[t, k]: the slot of t in its neighbour nbr[t, k]
-        nt = len(self.tri)  # 2 N - 2 on the sphere, for every triangulation of N points
-        base = np.arange(3 * nt)
-        self._owner = base // 3
-        self._nxt = base + np.tile(_NEXT - np.arange(3), nt)
-        self._prv = base + np.tile(_PREV - np.arange(3), nt)
         self.opp = np.argmax(self.nbr[self.nbr] == np.arange(len(self.nbr))[:, None, None],
                              axis=2)
         self.n = n
@@ -193,168 +161,13 @@ class DelaunayCache:
         return self._toward(old, mid, splits - 1) and self._toward(mid, new, splits - 1)
 
     def _attempt(self, pts: np.ndarray) -> bool:
-        """One repair towards ``pts`` (N, 2) contiguous: the kernel or the numpy path."""
-        if not self.compiled:
-            return self._repair(pts)
+        """One repair towards ``pts`` (N, 2) contiguous, by the kernel."""
         code, rounds, flips = delaunay_kernels.repair(
             pts, self.tri, self.nbr, self.opp, self.n, _TOL, _MAX_ROUNDS)
         self.rounds += rounds
         self.flips += flips
         return code == delaunay_kernels.OK or self._fail(delaunay_kernels.WHY[code])
 
-    def _repair(self, pts: np.ndarray) -> bool:
-        n = self.n
-        tri, nbr, opp = self.tri, self.nbr, self.opp
-        tf, nf, of = tri.reshape(-1), nbr.reshape(-1), opp.reshape(-1)  # flat views
-        scale = max(1.0, float(pts.max()), -float(pts.min()))
-        tol_o = _TOL * scale * scale
-        ext = np.concatenate([pts, np.zeros((1, 2))])  # row N: the vertex at infinity
-        x, y = ext[:, 0].copy(), ext[:, 1].copy()  # contiguous: quicker gathers
-        nt = len(tri)
-        # per triangle: real (no vertex at infinity), and twice its signed area
-        real = ~np.any(tri == n, axis=1)
-        o_tri = _orient_at(x, y, tri[:, 0], tri[:, 1], tri[:, 2])
-        if np.any(real & (np.abs(o_tri) <= tol_o)):
-            return self._fail("flat triangle")
-        inv = real & (o_tri < 0.0)
-        # slot 3 t + k: the edge of t opposite tri[t, k]; NXT, PRV: the slots of its ends
-        NXT, PRV = self._nxt, self._prv
-        sl = np.flatnonzero(self._owner < nf)  # every edge once
-        for _ in range(_MAX_ROUNDS):
-            self.rounds += 1
-            t = sl // 3
-            u = nf[sl]
-            su = 3 * u + of[sl]  # the same edge seen from u
-            r, p, q, s = tf[sl], tf[NXT[sl]], tf[PRV[sl]], tf[su]
-            # (1) two real, positive triangles: the in-circle test of s against t
-            rr = real[t] & real[u] & ~inv[t] & ~inv[u]
-            det, d2 = _incircle_at(x, y, r, p, q, s)
-            tol = _TOL * scale * scale * (np.abs(o_tri[t]) + 16.0 * d2)
-            if np.any(rr & (np.abs(det) <= tol)):
-                return self._fail("near-cocircular")
-            cand = rr & (det > 0.0)
-            # (2) an edge through the vertex at infinity (two ghosts): flip when the hull
-            # is reflex at its real end (q = N: hull r -> p -> s; p = N: s -> q -> r)
-            gg = np.flatnonzero((p == n) | (q == n))
-            if len(gg):
-                qn = q[gg] == n
-                a = np.where(qn, r[gg], s[gg])
-                b = np.where(qn, p[gg], q[gg])
-                c = np.where(qn, s[gg], r[gg])
-                o = _orient_at(x, y, a, b, c)
-                if np.any(np.abs(o) <= tol_o):
-                    return self._fail("near-collinear hull")
-                cand[gg] = o > 0.0
-            # (3) a real triangle turned over (a robot crossed one of its edges): flip an
-            # edge of it with the neighbour across when that makes two positive triangles
-            # (with a ghost: the robot left the hull across that edge); one that no flip
-            # mends is left to Qhull
-            bad_t, bad_u = inv[t], inv[u]
-            if bad_t.any() or bad_u.any():
-                ghost = (bad_t & ~real[u]) | (bad_u & ~real[t])
-                cand |= ghost
-                inner = np.flatnonzero((bad_t | bad_u) & real[t] & real[u])
-                if len(inner):
-                    ri, pi, qi, si = r[inner], p[inner], q[inner], s[inner]
-                    cand[inner] = ((_orient_at(x, y, ri, pi, si) > tol_o)
-                                   & (_orient_at(x, y, si, qi, ri) > tol_o))
-                mended = np.zeros(nt, dtype=bool)
-                mended[t[cand]] = True
-                mended[u[cand]] = True
-                if np.any(inv & ~mended):
-                    return self._fail("turned over inside")
-            if not cand.any():
-                if not self._hull_turns_once(ext, tri, nbr, n, real):
-                    return self._fail("hull")
-                return self._covers_hull(ext, tri, real, o_tri) or self._fail("area")
-            sl, su, t, u = sl[cand], su[cand], t[cand], u[cand]
-            # independent flips: each claims its two triangles and their four outer
-            # neighbours; the lowest claim on all six goes ahead this round
-            ia, ib, ic, id_ = NXT[sl], PRV[sl], NXT[su], PRV[su]
-            group = np.empty((len(sl), 6), dtype=np.int64)
-            group[:, 0], group[:, 1], group[:, 2] = t, u, nf[ia]
-            group[:, 3], group[:, 4], group[:, 5] = nf[ib], nf[ic], nf[id_]
-            wait = t[:0]
-            if len(sl) > 1:
-                ids = np.arange(len(sl))
-                claim = np.full(nt, len(sl), dtype=np.int64)
-                np.minimum.at(claim, group.reshape(-1), np.repeat(ids, 6))
-                go = np.all(claim[group] == ids[:, None], axis=1)
-                wait = np.concatenate([t[~go], u[~go]])  # left for a later round
-                sl, su, t, u, group = sl[go], su[go], t[go], u[go], group[go]
-                ia, ib, ic, id_ = ia[go], ib[go], ic[go], id_[go]
-            a_, b_, c_, d_ = group[:, 2], group[:, 3], group[:, 4], group[:, 5]
-            r, p, q, s = tf[sl], tf[ia], tf[ib], tf[su]
-            # outer neighbours' slots facing the quad: a (across q-r), b (r-p), c (p-s),
-            # d (s-q); afterwards t = (r, p, s) borders c, u, b and u = (s, q, r) a, t, d
-            sa, sb, sc, sd = 3 * a_ + of[ia], 3 * b_ + of[ib], 3 * c_ + of[ic], 3 * d_ + of[id_]
-            oic, oib, oia, oid = of[ic], of[ib], of[ia], of[id_]
-            nf[sa], of[sa] = u, 0
-            nf[sc], of[sc] = t, 0
-            of[sb] = 2
-            of[sd] = 2
-            t3, u3 = 3 * t, 3 * u
-            tf[t3], tf[t3 + 1], tf[t3 + 2] = r, p, s
-            nf[t3], nf[t3 + 1], nf[t3 + 2] = c_, u, b_
-            of[t3], of[t3 + 1], of[t3 + 2] = oic, 1, oib
-            tf[u3], tf[u3 + 1], tf[u3 + 2] = s, q, r
-            nf[u3], nf[u3 + 1], nf[u3 + 2] = a_, t, d_
-            of[u3], of[u3 + 1], of[u3 + 2] = oia, 1, oid
-            self.flips += len(sl)
-            new = np.concatenate([t, u])
-            tn = tri[new]
-            real[new] = ~np.any(tn == n, axis=1)
-            o_tri[new] = _orient_at(x, y, tn[:, 0], tn[:, 1], tn[:, 2])
-            if np.any(real[new] & (np.abs(o_tri[new]) <= tol_o)):
-                return self._fail("flat triangle")
-            inv[new] = real[new] & (o_tri[new] < 0.0)
-            # next round: every edge of the triangles touched, and the waiting ones
-            dirty = np.unique(np.concatenate([group.reshape(-1), wait]))
-            sl = (3 * dirty[:, None] + np.arange(3)).reshape(-1)
-        return self._fail("rounds")
-
-    @staticmethod
-    def _covers_hull(ext, tri, real, o_tri) -> bool:
-        """A last check: the real triangles' areas add up to the hull's (shoelace over the
-        ghosts' edges), to 1e-9 relative."""
-        g = np.flatnonzero(~real)
-        m = np.argmax(tri[g] == len(ext) - 1, axis=1)
-        a, b = ext[tri[g, _NEXT[m]]] - ext[0], ext[tri[g, _PREV[m]]] - ext[0]  # no cancelling
-        hull = -np.sum(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])  # clockwise: negative
-        inside = np.sum(o_tri[real])
-        return bool(abs(inside - hull) <= 1e-9 * abs(hull))
-
     def _fail(self, why: str) -> bool:
         self.why = why
         return False
-
-    @staticmethod
-    def _hull_turns_once(ext, tri, nbr, n, real) -> bool:
-        """The ghost triangles' edges form one closed polygon turning 2 pi in all (its
-        turns were each checked convex: so it is one convex polygon, gone round once)."""
-        g = np.flatnonzero(~real)
-        if len(g) < 3:
-            return False
-        m = np.argmax(tri[g] == n, axis=1)  # the slot of N; the ghost is (a, b, N) rotated
-        a, b = tri[g, _NEXT[m]], tri[g, _PREV[m]]
-        nxt = nbr[g, _NEXT[m]]  # the ghost across (b, N): the next hull edge, from b
-        pos = np.full(len(tri), -1, dtype=np.int64)
-        pos[g] = np.arange(len(g))
-        k = pos[nxt]
-        if np.any(k < 0) or np.any(a[k] != b) or np.bincount(k, minlength=len(g)).max() != 1:
-            return False
-        # a permutation of closed, everywhere convex polygons: each turns -2 pi x its
-        # winding number (>= 1), so a total of -2 pi is one polygon, once round
-        e = ext[b] - ext[a]
-        e2 = e[k]
-        turn = fpmath.arctan2(e[:, 0] * e2[:, 1] - e[:, 1] * e2[:, 0],
-                          e[:, 0] * e2[:, 0] + e[:, 1] * e2[:, 1])
-        return bool(abs(turn.sum() + 2.0 * np.pi) < 1e-6)
-
-    def edge_keys(self) -> np.ndarray:
-        """(E,) int64 sorted keys ``i * N + j``, i < j, of the real triangles' edges."""
-        n, tf = self.n, self.tri.reshape(-1)
-        a, b = tf[self._nxt], tf[self._prv]
-        once = (self._owner < self.nbr.reshape(-1)) & (a != n) & (b != n)
-        a, b = a[once], b[once]
-        return np.sort(np.minimum(a, b) * n + np.maximum(a, b))

@@ -5,14 +5,8 @@ a moving flock, and on degenerate inputs (which it hands to Qhull)."""
 import numpy as np
 import pytest
 
-import swarm_mj.growth.neighbourhood as nb
 from swarm_mj.growth.neighbourhood import pruned_delaunay
 from swarm_mj.growth.retriangulate import DelaunayCache
-
-
-@pytest.fixture(autouse=True)
-def _cache_at_every_size(monkeypatch):
-    monkeypatch.setattr(nb, "CACHE_MIN_AGENTS", 0)  # test the flips on small inputs too
 
 
 def _assert_same(a, b):
