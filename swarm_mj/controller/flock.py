@@ -95,16 +95,19 @@ class FlockController:
     timer: np.ndarray = field(init=False)
     patience: np.ndarray = field(init=False)
     _columns: tuple = field(init=False, repr=False)
+    _dirs: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
         self.mode = np.full(self.n, HOME, dtype=np.int8)
         self.timer = np.zeros(self.n)
         self.patience = np.zeros(self.n)
         self._columns = _sensor_columns(self.params)
+        a = self.params.ir_angles
+        self._dirs = np.ascontiguousarray(np.stack([fpmath.cos(a), fpmath.sin(a)], axis=1))
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
         """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
-        if self.compiled and self.params.contact_stop <= 0.0:
+        if self.compiled:
             return self.step_compiled(s)
         return self.step_numpy(s)
 
@@ -132,7 +135,9 @@ class FlockController:
             travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float),
             p.springs == "delta", p.structure_ignores_free, p.structure_repulsion_only,
             p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band, p.gain, p.speed_max,
-            p.call_drift, p.call_guidance, p.search == "beta", p.search_speed)
+            p.call_drift, p.call_guidance, p.search == "beta", p.search_speed,
+            np.ascontiguousarray(s.ir, dtype=float), self._dirs, p.contact_stop,
+            p.contact_stop_drift)
         err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
         along = fpmath.cos(err)
         front, right = self._columns

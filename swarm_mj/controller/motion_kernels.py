@@ -63,6 +63,40 @@ def _clip(x, lo, hi):
 
 
 @numba.njit(cache=True)
+def _feasible(vx, vy, hit, dirs):
+    """Whether the command (vx, vy) pushes into no contact (``hit`` (8,) bool, the sensor
+    directions ``dirs`` (8, 2)), to rounding (components up to 1e-12 m/s allowed)."""
+    for k in range(dirs.shape[0]):
+        if hit[k] and vx * dirs[k, 0] + vy * dirs[k, 1] > 1e-12:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def without_contacts(vx, vy, ir, dirs, contact_stop):
+    """A spring command (vx, vy), robot frame, m/s, less what pushes into what the robot
+    touches (``motion.contact_stop``, :mod:`swarm_mj.controller.contact_stop`): the IR
+    sensors whose reading (``ir`` (8,), m) is below ``contact_stop`` (m) are contacts,
+    ``dirs`` (8, 2) their directions; the command becomes the nearest one with no positive
+    component along any contact's direction: the command itself, its projection onto one
+    contact's edge (the nearest such that pushes into no other), or zero."""
+    hit = np.empty(dirs.shape[0], dtype=np.bool_)
+    for k in range(dirs.shape[0]):
+        hit[k] = ir[k] < contact_stop
+    if _feasible(vx, vy, hit, dirs):
+        bx, by, gap = vx, vy, 0.0
+    else:
+        bx, by, gap = 0.0, 0.0, np.hypot(vx, vy)
+    for k in range(dirs.shape[0]):
+        comp = vx * dirs[k, 0] + vy * dirs[k, 1]
+        fx = vx - comp * dirs[k, 0]
+        fy = vy - comp * dirs[k, 1]
+        if hit[k] and comp > 0.0 and comp < gap and _feasible(fx, fy, hit, dirs):
+            bx, by, gap = fx, fy, comp
+    return bx, by
+
+
+@numba.njit(cache=True)
 def sorted_distinct(edges, n):
     """Whether ``edges`` (E, 2) int64 are sorted distinct rows ``i < j`` within ``0..n-1``
     (the pruned Delaunay graph's connections, the usual case)."""
@@ -90,7 +124,8 @@ def _rel(poses, cos, sin, i, j):
 def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, calls, has_calls,
              bend, has_bend, extra, has_extra, travel, has_travel, centre,
              delta, ignores_free, repulsion_only, k_att, L_att, k_rep, L_rep, cutoff,
-             cutoff_band, gain, speed_max, call_drift, call_guidance, beta, search_speed):
+             cutoff_band, gain, speed_max, call_drift, call_guidance, beta, search_speed,
+             ir, dirs, contact_stop, contact_stop_drift):
     """Springs, drifts and the velocity command of every robot.
 
     Args:
@@ -105,8 +140,11 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         bend: (N, 2) summed bend terms, robot frame (used with ``has_bend``).
         extra, travel: (N, 2) world-frame drift and travel velocities, m/s (used with
             ``has_extra``, ``has_travel``).
-        centre: (2,) the flock centre, m. The rest: :class:`MotionParams` fields
-            (``delta``: springs = "delta"; ``beta``: search = "beta").
+        centre: (2,) the flock centre, m.
+        ir: (N, 8) IR ranges, m; dirs: (8, 2) the sensors' directions (used with
+            ``contact_stop > 0``: :func:`without_contacts`).
+        The rest: :class:`MotionParams` fields (``delta``: springs = "delta"; ``beta``:
+            search = "beta").
 
     Returns:
         ``(force (N, 2) robot frame, world_force (N, 2), driven (N,) bool, xs, ys,
@@ -224,9 +262,14 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 dx, dy = tx, ty
         vx = gain * fx
         vy = gain * fy
+        if contact_stop > 0.0 and with_drift and not contact_stop_drift:
+            # the springs only: a drift may still push through a contact
+            vx, vy = without_contacts(vx, vy, ir[i], dirs, contact_stop)
         if with_drift:
             vx = vx + dx
             vy = vy + dy
+        if contact_stop > 0.0 and (contact_stop_drift or not with_drift):
+            vx, vy = without_contacts(vx, vy, ir[i], dirs, contact_stop)
         speed = np.hypot(vx, vy)
         if speed > speed_max:
             cap = speed_max / _maximum(speed, 1e-300)
