@@ -4,11 +4,10 @@ The growth part (genome, links, gradients) is :mod:`swarm_mj.growth`; the
 simulator (:mod:`swarm_mj.sim`) runs both each tick. The controller interface (what a
 robot knows and may do) is :mod:`.interface`.
 
-The motion controller's two paths, :mod:`.flock` (all robots at once, the fast path; its
-kernels in :mod:`.motion_kernels`) and :mod:`.one_robot` (one robot, the reference), share
-:mod:`.motion_records` (parameters, sensing, search modes), :mod:`.springs` (the
-per-connection terms) and :mod:`.behaviour` (search and wheel commands). Submodules import
-each other, never this package.
+The motion controller is :mod:`.flock` (all robots at once; its kernels, the springs,
+search and wheel commands, in :mod:`.motion_kernels`), with :mod:`.motion_records`
+(parameters, sensing, search modes) and :mod:`.springs` (connections in the robots'
+frames). Submodules import each other, never this package.
 """
 
 from swarm_mj.controller.drive import DriveParams
@@ -21,9 +20,8 @@ from swarm_mj.controller.motion_records import (
     MotionParams,
     Sensing,
 )
-from swarm_mj.controller.one_robot import RobotView, robot_step, robot_view
 
 __all__ = [
-    "DriveParams", "FlockController", "MotionParams", "RobotView", "Sensing", "robot_step",
-    "robot_view", "HOME", "FOLLOW", "WAIT", "LEAVE",
+    "DriveParams", "FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT",
+    "LEAVE",
 ]

@@ -17,16 +17,14 @@ line ``ab`` at ``closing_make_way`` m/s (its summed direction over all such pair
 at that speed). A robot exactly on the line steps to the left of ``a -> b``. It decides
 from its own view only: the relative positions of its connections and what they sent.
 
-Two paths compute the same thing: :func:`make_way_robot` (one robot, its own view) and
-:func:`make_way` (all robots at once); ``tests/controller/test_closing_motion.py`` checks
-that they agree.
+:func:`make_way` computes it for all robots at once, each from the pairs among its own
+connections (``tests/controller/test_closing_motion.py``: cases worked by hand).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from swarm_mj import fpmath
 from swarm_mj.growth.closing import PEER, agent_env
 from swarm_mj.growth.ports import OPEN
 
@@ -45,7 +43,7 @@ def closing_partners(genome, inside: np.ndarray, grad: np.ndarray, in_state: np.
     lists the pairs once, and each robot uses only those among its own connections. Each
     acceptor's condition is evaluated once, over all askers' gradients at a time
     (:meth:`~swarm_mj.growth.expr_nodes.Node.vector`), so the Python work is per acceptor, not
-    per pair; :func:`closing_partners_reference` is the pair-by-pair definition.
+    per pair.
     """
     rows = []
     for p, cond in genome.closing.items():
@@ -62,24 +60,6 @@ def closing_partners(genome, inside: np.ndarray, grad: np.ndarray, in_state: np.
     if not rows:
         return np.zeros((0, 2), dtype=np.int64)
     return np.unique(np.concatenate(rows).astype(np.int64), axis=0).reshape(-1, 2)
-
-
-def closing_partners_reference(genome, inside: np.ndarray, grad: np.ndarray,
-                               in_state: np.ndarray, out_state: np.ndarray) -> np.ndarray:
-    """:func:`closing_partners` pair by pair, each condition evaluated on one scalar
-    environment: the definition the fast path is tested against."""
-    rows: set[tuple[int, int]] = set()
-    for p, cond in genome.closing.items():
-        asks = np.flatnonzero(inside & (out_state[:, p] == OPEN))
-        takes = np.flatnonzero(inside & (in_state[:, p] == OPEN))
-        for b in takes:
-            for a in asks:
-                if a == b:
-                    continue
-                env = agent_env(genome, grad[b], in_state[b], out_state[b], int(grad[a, p]))
-                if cond.scalar(env):
-                    rows.add((int(a), int(b)))
-    return np.array(sorted(rows), dtype=np.int64).reshape(-1, 2)
 
 
 def _away(pm: np.ndarray, pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
@@ -101,29 +81,6 @@ def _cap(v: np.ndarray, speed: float) -> np.ndarray:
     norm = np.hypot(v[:, 0], v[:, 1])
     scale = np.where(norm > speed, speed / np.where(norm > 0.0, norm, 1.0), 1.0)
     return v * scale[:, None]
-
-
-def make_way_robot(rel: np.ndarray, nbrs: np.ndarray, pairs: np.ndarray,
-                   speed: float) -> np.ndarray:
-    """The reference: one robot's make-way velocity (2,), in the frame of ``rel``.
-
-    Args:
-        rel: (k, 2) its connections' positions relative to it, m.
-        nbrs: (k,) their robot ids (what their announcements say).
-        pairs: (K, 2) closing partners (:func:`closing_partners`); only the pairs of which
-            both robots are its connections count.
-        speed: m/s.
-    """
-    where = {int(r): q for q, r in enumerate(nbrs)}
-    total = np.zeros(2)
-    for a, b in pairs:
-        if int(a) not in where or int(b) not in where:
-            continue
-        ra, rb = rel[where[int(a)]], rel[where[int(b)]]
-        if float(fpmath.dot(ra, rb)) >= 0.0:  # not inside the circle on ab: not in the way
-            continue
-        total = total + speed * _away(np.zeros((1, 2)), ra[None], rb[None])[0]
-    return _cap(total[None], speed)[0]
 
 
 def make_way(positions: np.ndarray, edges: np.ndarray, pairs: np.ndarray,
@@ -158,7 +115,7 @@ def make_way(positions: np.ndarray, edges: np.ndarray, pairs: np.ndarray,
     inside = np.sum(ra * rb, axis=1) < 0.0
     m, ra, rb = m[inside], ra[inside], rb[inside]
     v = speed * _away(np.zeros_like(ra), ra, rb)
-    # summed per robot in pair order (as make_way_robot does), then capped
+    # summed per robot in pair order, then capped
     order = np.argsort(m, kind="stable")
     for r in order:
         out[m[r]] = out[m[r]] + v[r]

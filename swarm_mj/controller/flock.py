@@ -1,21 +1,13 @@
 """The motion part (step d) of every robot's controller: springs and search.
 
-Each robot decides from its local view only
-(:class:`~swarm_mj.controller.one_robot.RobotView`): the positions of its connections
-relative to itself, whether each is in the structure and linked to it, its IR ranges,
-whether a link request reached it, whether the connected-component flag reached it, and
-the direction of the flock's centre. Two paths compute the same thing:
-
-- :func:`~swarm_mj.controller.one_robot.robot_step`, the reference: one robot, from its
-  own :class:`~swarm_mj.controller.one_robot.RobotView`;
-- :meth:`FlockController.step`, the fast path: all robots at once from the bulk
-  arrays the simulator already has (one Delaunay graph, one ray cast), handing each
-  robot exactly its slice. ``tests/controller`` checks both agree.
-
-This module holds the fast path; both paths share the records
-(:mod:`swarm_mj.controller.motion_records`), the per-connection spring terms
-(:mod:`swarm_mj.controller.springs`) and the search and wheel commands
-(:mod:`swarm_mj.controller.behaviour`).
+Each robot decides from its local view only (what :mod:`swarm_mj.controller.interface`
+lists): the positions of its connections relative to itself, whether each is in the
+structure and linked to it, its IR ranges, whether a link request reached it, whether the
+connected-component flag reached it, and the direction of the flock's centre.
+:meth:`FlockController.step` computes it for all robots at once from the bulk arrays the
+simulator already has (one Delaunay graph, one ray cast), by the compiled kernels of
+:mod:`swarm_mj.controller.motion_kernels`, each robot from its own slice;
+``tests/controller/test_locality.py`` checks that a robot's wheels depend on its slice only.
 
 Springs (MODEL.md section 5), between robot i and a connection j at distance d, with
 unit vector u from i to j: force ``k (d - L) u``. Linked and both in the structure:
@@ -52,7 +44,6 @@ import numpy as np
 
 import swarm_mj.controller.motion_kernels as mk
 from swarm_mj import fpmath
-from swarm_mj.controller.behaviour import behaviour
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.motion_records import (
     FOLLOW,
@@ -63,34 +54,20 @@ from swarm_mj.controller.motion_records import (
     MotionParams,
     Sensing,
 )
-from swarm_mj.controller.springs import (
-    directed_edges,
-    drift_towards,
-    spring_driven,
-    spring_terms,
-    to_robot_frame,
-)
-
-
-def _rotate_into(vec: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """:func:`to_robot_frame` with the headings' cosines and sines (M,) given."""
-    return np.stack([cos * vec[:, 0] + sin * vec[:, 1], -sin * vec[:, 0] + cos * vec[:, 1]],
-                    axis=-1)
+from swarm_mj.controller.springs import directed_edges, to_robot_frame
 
 
 @dataclass
 class FlockController:
-    """The motion controllers of all N robots, run together (the fast path).
+    """The motion controllers of all N robots, run together by the kernels of
+    :mod:`swarm_mj.controller.motion_kernels`.
 
-    Holds each robot's search state: ``mode`` (N,) int8 and ``timer`` (N,) s. With
-    ``compiled`` (the default), :meth:`step` runs the kernels of
-    :mod:`swarm_mj.controller.motion_kernels` (all options but ``contact_stop``), which
-    give exactly what the numpy path (:meth:`step_numpy`) gives.
+    Holds each robot's search state: ``mode`` (N,) int8, ``timer`` (N,) s and
+    ``patience`` (N,) s (time followed since the last request).
     """
 
     params: MotionParams
     n: int
-    compiled: bool = True  # the kernels of motion_kernels.py (False: the numpy path)
     mode: np.ndarray = field(init=False)
     timer: np.ndarray = field(init=False)
     patience: np.ndarray = field(init=False)
@@ -106,14 +83,8 @@ class FlockController:
         self._dirs = np.ascontiguousarray(np.stack([fpmath.cos(a), fpmath.sin(a)], axis=1))
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
-        if self.compiled:
-            return self.step_compiled(s)
-        return self.step_numpy(s)
-
-    def step_compiled(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`step` by the compiled kernels (``contact_stop`` off): the same results
-        as :meth:`step_numpy`, bit for bit."""
+        """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``
+        (the forces: each robot's summed spring and bend force, for the observers)."""
         p, n = self.params, self.n
         edges = np.ascontiguousarray(s.edges, dtype=np.int64).reshape(-1, 2)
         if mk.sorted_distinct(edges, n):  # each connection gives its two rows in turn
@@ -153,71 +124,6 @@ class FlockController:
             0.5 * p.drive.axle_track, p.drive.wheel_radius, p.drive.max_wheel_speed)
         return wheels, world_force
 
-    def step_numpy(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`step` by numpy passes over the robots (the reference of the kernels)."""
-        p, n = self.params, self.n
-        owner, other, eidx = directed_edges(s.edges, n)
-        yaw = s.poses[:, 2]
-        # once per robot: the values to_robot_frame takes
-        cos, sin = fpmath.cos(yaw), fpmath.sin(yaw)
-        rel = _rotate_into(s.poses[other, :2] - s.poses[owner, :2], cos[owner], sin[owner])
-        terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
-        # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)
-        force = np.stack([np.bincount(owner, terms[:, 0], minlength=n),
-                          np.bincount(owner, terms[:, 1], minlength=n)], axis=-1)
-        bend = _bend_force(s, n, yaw, p)
-        if bend is not None:
-            force = force + bend
-        centre_dir = _rotate_into(s.centre[None, :] - s.poses[:, :2], cos, sin)
-        driven = spring_driven(s.in_structure, s.flags, p)
-        drift = guide = None
-        if s.calls is not None:
-            who, rows = self._lowest_calls(s, owner, other)
-            if p.call_drift > 0.0:
-                drift = np.zeros((n, 2))
-                use = driven[who]
-                w, r = who[use], rows[use]
-                drift[w] = drift_towards(rel[r], np.hypot(rel[r, 0], rel[r, 1]), p)
-            if p.call_guidance:
-                guide = centre_dir.copy()
-                guide[who] = rel[rows]
-        if s.drift is not None:
-            extra = to_robot_frame(s.drift, yaw)
-            drift = extra if drift is None else drift + extra
-        if s.travel is not None:  # locomotion: travel velocity on top of the springs
-            travel = to_robot_frame(s.travel, yaw)
-            drift = travel if drift is None else drift + travel
-        wheels, self.mode, self.timer, self.patience = behaviour(
-            force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
-            self.patience, guide, s.undamped)
-        c, si = cos, sin
-        world_force = np.stack([c * force[:, 0] - si * force[:, 1],
-                                si * force[:, 0] + c * force[:, 1]], axis=-1)
-        return wheels, world_force
-
-    def _lowest_calls(self, s: Sensing, owner, other) -> tuple[np.ndarray, np.ndarray]:
-        """Free robots with a connection whose call is lower than their own: ``(robots,
-        rows)``, ``rows`` indexing the directed edges of the first such lowest connection."""
-        if len(owner) == 0:
-            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        key = s.calls[other]
-        new = np.empty(len(owner), dtype=bool)
-        new[0] = True
-        np.not_equal(owner[1:], owner[:-1], out=new[1:])
-        starts = np.flatnonzero(new)
-        lowest = np.minimum.reduceat(key, starts)
-        lowest_of_row = np.repeat(lowest, np.diff(np.append(starts, len(owner))))
-        rows = np.flatnonzero(key == lowest_of_row)
-        # the first row of each owner among them (owner is sorted): np.unique's return_index
-        ow = owner[rows]
-        first = np.empty(len(rows), dtype=bool)
-        first[:1] = True
-        np.not_equal(ow[1:], ow[:-1], out=first[1:])
-        firsts = rows[first]
-        who = owner[firsts]
-        use = ~s.in_structure[who] & (key[firsts] < s.calls[who])
-        return who[use], firsts[use]
-
 
 _NO_INTS = np.zeros(0, dtype=np.int64)
 _NO_BOOLS = np.zeros(0, dtype=bool)
@@ -250,10 +156,6 @@ def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndar
                      np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
 
 
-# the records, spring terms and behaviour live in motion_records.py, springs.py and
-# behaviour.py; importable from here as before
-__all__ = [
-    "FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
-    "MODE_NAMES", "behaviour", "directed_edges", "drift_towards", "spring_driven",
-    "spring_terms", "to_robot_frame",
-]
+# the records live in motion_records.py; importable from here as before
+__all__ = ["FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
+           "MODE_NAMES", "directed_edges", "to_robot_frame"]

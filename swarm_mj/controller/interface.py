@@ -1,11 +1,11 @@
 """The controller interface: what one robot knows and what it may do, each tick.
 
-**What a robot knows** (its local view, :class:`~swarm_mj.controller.one_robot.RobotView`):
-the positions of its connections relative to itself (range and bearing, as the physical
-set-up's camera told them), whether each is in the structure and linked to it, its eight
-IR ranges, whether a link request, the connected-component flag and which recruiters'
-calls reached it over the radio, the direction of the centre the camera reports, and its
-own links and ports (the growth protocol's per-robot state, :mod:`swarm_mj.growth`).
+**What a robot knows** (its local view): the positions of its connections relative to
+itself (range and bearing, as the physical set-up's camera told them), whether each is in
+the structure and linked to it, its eight IR ranges, whether a link request, the
+connected-component flag and which recruiters' calls reached it over the radio, the
+direction of the centre the camera reports, and its own links and ports (the growth
+protocol's per-robot state, :mod:`swarm_mj.growth`).
 
 **What it may do**: set its two wheel speeds, and send messages: the growth protocol's
 (requests, confirmations, gradients), which :mod:`swarm_mj.growth` runs as a service for
@@ -15,7 +15,7 @@ floods (:class:`~swarm_mj.sim.stages.Radio`).
 The simulator computes shared things in bulk (one Delaunay graph, one batched ray cast)
 and hands a controller all robots' views at once, as one
 :class:`~swarm_mj.controller.motion_records.Sensing` from which every robot's view is a slice
-(:func:`~swarm_mj.controller.one_robot.robot_view`). An implementation of
+(its own rows, and the rows of its connections). An implementation of
 :class:`Controller` must decide each robot's wheels from that robot's slice only;
 ``tests/controller/test_locality.py`` checks this for every implementation listed there.
 The paper's controller (springs and search) is

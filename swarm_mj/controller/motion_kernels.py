@@ -1,14 +1,19 @@
-"""Compiled kernels of the motion controller's fast path (:meth:`FlockController.step`).
+"""The motion controller's kernels (:meth:`FlockController.step
+<swarm_mj.controller.flock.FlockController>`): springs, drifts, search and wheel speeds
+of every robot, compiled (numba, ``cache=True``, no ``fastmath``). The behaviour is
+described in :mod:`swarm_mj.controller.flock`.
 
-They compute exactly (bit for bit) what the numpy path of :mod:`swarm_mj.controller.flock`
-computes: the same arithmetic on the same values in the same order, one loop over the
-directed connections (the springs, summed per robot in (owner, neighbour) order from 0.0,
-as ``np.bincount`` sums them) and loops over the robots instead of ~50 numpy passes. The
-transcendental functions (``atan2``, ``cos``, ``sin``) run between the kernels, through
-:mod:`swarm_mj.fpmath` (the C library's values on every CPU);
-``np.hypot`` is the C library's ``hypot`` in both. numpy's ``maximum``, ``minimum`` and
-``clip`` are reproduced with their NaN and signed-zero rules (:func:`_maximum`,
-:func:`_minimum`, :func:`_clip`).
+One loop over the directed connections sums the springs per robot in (owner, neighbour)
+order from 0.0; loops over the robots do the rest, each robot from its own row and its
+connections' rows only. The transcendental functions (``atan2``, ``cos``, ``sin``) run
+between the kernels, through :mod:`swarm_mj.fpmath` (the C library's values on every
+CPU); ``np.hypot`` is the C library's ``hypot``.
+
+``motion.contact_stop`` (:func:`without_contacts`): a robot squeezed against a wall or
+another robot keeps commanding a push into the contact and rocks in place, so large flocks
+never come to rest (docs/settling.md). With ``contact_stop`` > 0 the IR readings below it
+are contacts, and the spring command loses what pushes into them, as a bumper would make
+it.
 
 Kernels (N robots, E connections, D = 2E directed rows):
 
@@ -16,10 +21,11 @@ Kernels (N robots, E connections, D = 2E directed rows):
   then the rows ``(j, i)``, ``(i, j)`` of each connection in turn visit every robot's
   neighbours in increasing order, the order of
   :func:`~swarm_mj.controller.springs.directed_edges`;
-- :func:`commands`: spring forces, call drift and guidance, and the velocity command of
-  every robot: the capped spring velocity of a spring-driven robot, else its HOME
-  velocity (the numpy path computes both for every robot and selects);
-- :func:`heading_errors`: the heading errors of ``velocity_to_unicycle`` from the angles;
+- :func:`commands`: spring forces, call drift and guidance, contact stop, and the velocity
+  command of every robot: the capped spring velocity of a spring-driven robot, else its
+  HOME velocity;
+- :func:`heading_errors`: the heading errors of the drive (:mod:`swarm_mj.controller.drive`)
+  from the commands' angles;
 - :func:`wheels_and_search`: the search state machine, the unicycle commands and the wheel
   speeds.
 """
@@ -33,28 +39,8 @@ HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
 
 
 @numba.njit(cache=True)
-def _maximum(a, b):
-    """``np.maximum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a > b else b
-
-
-@numba.njit(cache=True)
-def _minimum(a, b):
-    """``np.minimum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a < b else b
-
-
-@numba.njit(cache=True)
 def _clip(x, lo, hi):
-    """``np.clip(x, lo, hi)`` of a float (NaN stays NaN; -0.0 stays -0.0 at lo = 0.0)."""
+    """``x`` clipped to ``[lo, hi]`` (NaN stays NaN)."""
     if x < lo:
         x = lo
     if x > hi:
@@ -75,7 +61,7 @@ def _feasible(vx, vy, hit, dirs):
 @numba.njit(cache=True)
 def without_contacts(vx, vy, ir, dirs, contact_stop):
     """A spring command (vx, vy), robot frame, m/s, less what pushes into what the robot
-    touches (``motion.contact_stop``, :mod:`swarm_mj.controller.contact_stop`): the IR
+    touches (``motion.contact_stop``; module docs): the IR
     sensors whose reading (``ir`` (8,), m) is below ``contact_stop`` (m) are contacts,
     ``dirs`` (8, 2) their directions; the command becomes the nearest one with no positive
     component along any contact's direction: the command itself, its projection onto one
@@ -113,7 +99,7 @@ def sorted_distinct(edges, n):
 
 @numba.njit(cache=True)
 def _rel(poses, cos, sin, i, j):
-    """Robot ``j``'s position in robot ``i``'s frame: ``_rotate_into`` of one row."""
+    """Robot ``j``'s position in robot ``i``'s frame (``cos``, ``sin`` (N,) of the yaws)."""
     dx = poses[j, 0] - poses[i, 0]
     dy = poses[j, 1] - poses[i, 1]
     c, s = cos[i], sin[i]
@@ -226,8 +212,8 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 gx = c * ex + s * ey
                 gy = -s * ex + c * ey
             norm = np.hypot(gx, gy)
-            q = search_speed / _maximum(norm, 1e-12)
             if norm > 1e-9:
+                q = search_speed / norm
                 hx, hy = gx * q, gy * q
             else:
                 hx, hy = 0.0, 0.0
@@ -272,7 +258,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
             vx, vy = without_contacts(vx, vy, ir[i], dirs, contact_stop)
         speed = np.hypot(vx, vy)
         if speed > speed_max:
-            cap = speed_max / _maximum(speed, 1e-300)
+            cap = speed_max / speed
             vx = vx * cap
             vy = vy * cap
             speed = np.hypot(vx, vy)
@@ -284,9 +270,9 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
 
 @numba.njit(cache=True)
 def heading_errors(angle, reverse):
-    """``velocity_to_unicycle``'s heading errors (M,) and ``backwards`` (M,) bool from the
-    command angles (M,) (``fpmath.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command
-    behind the robot is followed backwards."""
+    """The drive's heading errors (M,) rad and ``backwards`` (M,) bool from the command
+    angles (M,) (``fpmath.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command behind
+    the robot is followed backwards (the error to the reversed heading)."""
     m = angle.shape[0]
     err = np.empty(m)
     back = np.zeros(m, dtype=np.bool_)
@@ -307,7 +293,14 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
                       lost_time, follow_timeout, leave_time, ir_range, deadband, turn_gain,
                       search_speed, turn, follow_gain, follow_distance, half_axle,
                       wheel_radius, max_wheel_speed):
-    """The rest of :func:`~swarm_mj.controller.behaviour.behaviour` for N robots.
+    """The search state machine, the unicycle commands and the wheel speeds of N robots.
+
+    A driven robot (or one in HOME or LEAVE) drives along its command (:func:`commands`)
+    at ``turn_gain * err`` rad/s, at its speed times ``cos(err)`` (backwards where
+    ``back``), unless slower than the deadband (none for a driven ``undamped`` robot); a
+    free robot's turn is capped at the search turn rate. FOLLOW: an obstacle ahead, turn
+    left in place; on the right, keep ``follow_distance`` from it; lost, arc right. The
+    wheel speeds are scaled down together to ``max_wheel_speed``.
 
     Args:
         driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:
@@ -334,7 +327,8 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
                 front_seen = True
         right_dist = np.inf
         for c in right_cols:
-            right_dist = _minimum(right_dist, ir[i, c])
+            if ir[i, c] < right_dist:
+                right_dist = ir[i, c]
         right_seen = right_dist < ir_range
         # the search state machine
         req = requests[i]
@@ -393,8 +387,8 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
             v, w = 0.0, 0.0
         left = (v - w * half_axle) / wheel_radius
         right = (v + w * half_axle) / wheel_radius
-        peak = _maximum(abs(left), abs(right))
-        scale = max_wheel_speed / _maximum(peak, 1e-300) if peak > max_wheel_speed else 1.0
+        peak = max(abs(left), abs(right))
+        scale = max_wheel_speed / peak if peak > max_wheel_speed else 1.0
         wheels[i, 0] = left * scale
         wheels[i, 1] = right * scale
     return wheels, new_mode, new_timer, new_patience

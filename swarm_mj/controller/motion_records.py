@@ -3,7 +3,7 @@ told and what it sees.
 
 :class:`MotionParams` holds every parameter of the springs, the search and the drive;
 :class:`Sensing` the bulk inputs of one tick, of which each robot's view
-(:class:`~swarm_mj.controller.one_robot.RobotView`) is a slice; ``HOME``, ``FOLLOW``,
+(:mod:`swarm_mj.controller.interface`) is a slice; ``HOME``, ``FOLLOW``,
 ``WAIT`` and ``LEAVE`` are the search modes a robot keeps from tick to tick.
 """
 

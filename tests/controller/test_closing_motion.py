@@ -1,23 +1,14 @@
-"""motion.closing_make_way: robots between two closing partners make way (fast == reference)."""
+"""motion.closing_make_way: robots between two closing partners make way (cases by hand)."""
 
 import numpy as np
-import pytest
 
 from swarm_mj.controller import (
     DriveParams,
     FlockController,
     MotionParams,
     Sensing,
-    robot_step,
-    robot_view,
 )
-from swarm_mj.controller.closing_motion import (
-    closing_partners,
-    closing_partners_reference,
-    make_way,
-    make_way_robot,
-)
-from swarm_mj.controller.flock import directed_edges
+from swarm_mj.controller.closing_motion import closing_partners, make_way
 from swarm_mj.growth import OPEN, load_genome
 from swarm_mj.growth.ports import CLOSED
 
@@ -79,26 +70,23 @@ def test_a_robot_between_the_partners_steps_off_their_line():
     assert not make_way(pos, edges[[0, 2, 3, 4]], np.array([[2, 0]]), 0.2)[1].any()
 
 
-def test_fast_path_equals_the_reference():
-    rng = np.random.default_rng(5)
-    for _ in range(30):
-        n = int(rng.integers(3, 25))
-        pos = rng.uniform(0.0, 1.0, (n, 2))
-        edges = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                          if rng.random() < 0.4], dtype=np.int64).reshape(-1, 2)
-        k = int(rng.integers(0, 4))
-        pairs = np.unique(rng.integers(0, n, (k, 2)), axis=0).reshape(-1, 2)
-        pairs = pairs[pairs[:, 0] != pairs[:, 1]]
-        fast = make_way(pos, edges, pairs, 0.15)
-        for i in range(n):
-            nbrs = np.array(sorted({int(b) for a, b in edges if a == i}
-                                   | {int(a) for a, b in edges if b == i}), dtype=np.int64)
-            ref = make_way_robot(pos[nbrs] - pos[i], nbrs, pairs, 0.15)
-            np.testing.assert_allclose(ref, fast[i], rtol=0, atol=1e-15)
-        assert np.all(np.hypot(fast[:, 0], fast[:, 1]) <= 0.15 + 1e-12)
+def test_two_pairs_add_up_and_the_sum_is_capped():
+    """Robot 1 at the origin between partners (0, 2) on the x axis and (3, 4) on the y
+    axis, a little off both lines: it drifts (+1, +1) x speed / sqrt(2) (the sum of two
+    unit steps, capped at the speed); with one pair, a unit step at the speed."""
+    pos = np.array([[-0.1, 0.01], [0.0, 0.0], [0.1, 0.01], [0.01, -0.1], [0.01, 0.1]])
+    pos[1] = [0.0, 0.0]
+    pos[[0, 2], 1] = -0.01  # the line 0-2 runs below robot 1: away is +y
+    pos[[3, 4], 0] = -0.01  # the line 3-4 runs left of it: away is +x
+    edges = np.array([[0, 1], [1, 2], [1, 3], [1, 4]])
+    v = make_way(pos, edges, np.array([[0, 2], [3, 4]]), 0.2)
+    np.testing.assert_allclose(v[1], [0.2 / np.sqrt(2)] * 2, rtol=1e-12)
+    v = make_way(pos, edges, np.array([[0, 2]]), 0.2)
+    np.testing.assert_allclose(v[1], [0.0, 0.2], atol=1e-15)
+    assert not make_way(pos, edges, np.array([[0, 2]]), 0.0).any()
 
 
-def test_the_drift_moves_a_spring_driven_robot_in_both_controller_paths():
+def test_the_drift_moves_only_its_robot():
     rng = np.random.default_rng(8)
     p = params(call_drift=0.05)
     n = 12
@@ -114,26 +102,5 @@ def test_the_drift_moves_a_spring_driven_robot_in_both_controller_paths():
     moved, _ = FlockController(p, n).step(s)
     assert not np.array_equal(moved[3], still[3])
     assert np.array_equal(np.delete(moved, 3, 0), np.delete(still, 3, 0))
-    owner, other, eidx = directed_edges(s.edges, n)
-    for i in range(n):
-        w = robot_step(robot_view(s, i, owner, other, eidx), 0, 0.0, p)[0]
-        np.testing.assert_allclose(w, moved[i], rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("preset, params", [("ring", {"xN": 6}), ("ladder", {"xN": 4})])
-def test_partners_fast_path_equals_the_pair_by_pair_definition(preset, params):
-    genome = load_genome(preset, params)
-    rng = np.random.default_rng(7)
-    found = 0
-    for _ in range(200):  # random growth states: many askers and acceptors at once
-        n = int(rng.integers(2, 30))
-        p = genome.n_ports
-        inside = rng.random(n) < 0.8
-        grad = rng.integers(-1, 8, (n, p)).astype(np.int32)
-        in_state = rng.choice(np.array([OPEN, CLOSED], dtype=np.int8), (n, p))
-        out_state = rng.choice(np.array([OPEN, CLOSED], dtype=np.int8), (n, p))
-        fast = closing_partners(genome, inside, grad, in_state, out_state)
-        ref = closing_partners_reference(genome, inside, grad, in_state, out_state)
-        assert fast.dtype == ref.dtype and fast.tolist() == ref.tolist()
-        found += len(ref)
-    assert found > 100  # the states did hold partners

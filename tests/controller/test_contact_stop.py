@@ -4,8 +4,16 @@ import numpy as np
 import pytest
 
 from swarm_mj.controller import FlockController
-from swarm_mj.controller.contact_stop import without_contacts
+from swarm_mj.controller import motion_kernels as mk
 from tests.controller.test_flock import ANGLES, params, sensing
+
+DIRS = np.stack([np.cos(ANGLES), np.sin(ANGLES)], axis=1)
+
+
+def without_contacts(vel, ir, p):
+    """The kernel's contact stop of each command (M, 2) with its IR row (M, 8)."""
+    return np.array([mk.without_contacts(v[0], v[1], r, DIRS, p.contact_stop)
+                     for v, r in zip(vel, ir, strict=True)])
 
 
 def test_the_component_into_a_touching_sensor_is_removed_and_the_rest_kept():

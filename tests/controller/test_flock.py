@@ -1,4 +1,4 @@
-"""Motion controller: springs, search, drive; the fast path equals the per-robot reference."""
+"""Motion controller: springs, search, drive, on cases worked by hand."""
 
 import numpy as np
 import pytest
@@ -12,12 +12,8 @@ from swarm_mj.controller import (
     FlockController,
     MotionParams,
     Sensing,
-    robot_step,
-    robot_view,
 )
 from swarm_mj.controller.bending import chain_triples
-from swarm_mj.controller.drive import unicycle_to_wheels, velocity_to_unicycle
-from swarm_mj.controller.flock import directed_edges, spring_terms
 
 ANGLES = np.radians([18, 54, 90, 144, -144, -90, -54, -18])
 DRIVE = DriveParams(wheel_radius=0.015, axle_track=0.09, max_wheel_speed=13.0, turn_gain=3.0,
@@ -68,16 +64,27 @@ def test_unlinked_structure_robots_repel_and_gamma_ignores_free_robots():
     assert f[0, 0] == pytest.approx(-0.15) and f[1, 0] == pytest.approx(0.15)
 
 
-def test_drive_forward_backward_turn_and_deadband():
-    v, w = velocity_to_unicycle(np.array([[0.1, 0.0], [-0.1, 0.0], [0.0, 0.1], [0.001, 0]]),
-                                DRIVE)
-    assert v[0] == pytest.approx(0.1) and w[0] == 0
-    assert v[1] == pytest.approx(-0.1) and w[1] == pytest.approx(0)  # backwards, no turn
-    assert w[2] == pytest.approx(3.0 * np.pi / 2) and v[2] == pytest.approx(0, abs=1e-12)
-    assert v[3] == 0 and w[3] == 0
-    wheels = unicycle_to_wheels(np.array([0.1, 1.0]), np.array([0.0, 0.0]), DRIVE)
-    assert wheels[0] == pytest.approx([0.1 / 0.015] * 2)
-    assert np.abs(wheels[1]).max() == pytest.approx(13.0)  # saturated, ratio kept
+def _driven_wheels(rel, p=None):
+    """Wheels (2,) of robot 0 (in the structure, yaw 0) linked to robot 1 at ``rel``:
+    its command is gain x k_att x (d - L_att) along ``rel`` (gain 2, k_att 1, L 0.2)."""
+    p = params() if p is None else p
+    poses = [[0.0, 0.0, 0.0], [rel[0], rel[1], 0.0]]
+    wheels, _ = FlockController(p, 2).step(sensing(poses, [[0, 1]], [True], [True, True]))
+    return wheels[0]
+
+
+def test_drive_forward_backward_turn_saturation_and_deadband():
+    """r = 0.015 m, half axle 0.045 m, turn gain 3 /s, 13 rad/s at most, deadband
+    0.004 m/s: 0.1 m/s ahead is 0.1 / r on both wheels; behind, backwards without a
+    turn; to the left, a turn of 3 x pi/2 rad/s (wheels -+ 0.045 x 4.71 / 0.015 =
+    14.1 rad/s, scaled down together to 13); 0.002 m/s: no motion."""
+    np.testing.assert_allclose(_driven_wheels((0.25, 0.0)), [0.1 / 0.015] * 2)
+    np.testing.assert_allclose(_driven_wheels((-0.25, 0.0)), [-0.1 / 0.015] * 2)
+    left = _driven_wheels((0.0, 0.25))
+    np.testing.assert_allclose(left, [-13.0, 13.0], rtol=1e-12)
+    assert np.all(_driven_wheels((0.201, 0.0)) == 0.0)
+    # over the speed cap (0.15 m/s): 0.4 m/s ahead drives at 0.15
+    np.testing.assert_allclose(_driven_wheels((0.4, 0.0)), [0.15 / 0.015] * 2)
 
 
 def test_undamped_robots_follow_spring_commands_below_the_deadband():
@@ -118,59 +125,6 @@ def test_alpha_follows_an_obstacle_then_waits_on_a_request():
     for _ in range(int(round(p.wait_time / p.control_period))):
         fc.step(s)
     assert fc.mode[0] == FOLLOW
-
-
-@pytest.mark.parametrize(
-    "extra",
-    [dict(springs="gamma", search="alpha"), dict(springs="delta", search="beta"),
-     dict(springs="delta", search="beta", call_drift=0.05),
-     dict(springs="gamma", search="alpha", call_guidance=True, follow_timeout=1.0),
-     dict(springs="delta", search="beta", cutoff=0.5, cutoff_band=0.1,
-          structure_ignores_free=True, structure_repulsion_only=True, k_bend=0.6),
-     dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02),
-     dict(springs="delta", search="beta", call_drift=0.05, contact_stop=0.02,
-          contact_stop_drift=False),
-     dict(springs="delta", search="beta", structure_repulsion_only=True),
-     dict(springs="delta", search="beta", k_bend=2.0, contact_stop=0.02, undamped=True),
-     dict(springs="delta", search="beta", k_bend=2.0, undamped=True, no_reaction=True)],
-)
-def test_fast_path_equals_per_robot_reference_on_random_scenes(extra):
-    rng = np.random.default_rng(3)
-    extra = dict(extra)
-    undamped = extra.pop("undamped", False)
-    no_reaction = extra.pop("no_reaction", False)
-    p = params(**extra)
-    uses_calls = p.call_drift > 0 or p.call_guidance
-    for _ in range(20):
-        n = int(rng.integers(2, 30))
-        poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
-        pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                          if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
-        s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.5,
-                    ir=np.where(rng.random((n, 8)) < 0.3, rng.uniform(0, 0.05, (n, 8)), 0.05),
-                    requests=rng.random(n) < 0.2, flags=rng.random(n) < 0.5)
-        if uses_calls:
-            s.calls = rng.integers(0, 5, n)
-        if p.k_bend > 0:
-            chain = rng.permutation(n)
-            links = np.array([(a, b, 0) for a, b in zip(chain[:-1], chain[1:], strict=True)])
-            s.bend = chain_triples(links)
-            s.bend_reaction = not no_reaction
-        if undamped:
-            s.undamped = rng.random(n) < 0.5
-        fc = FlockController(p, n)
-        fc.mode = rng.integers(0, 4, n).astype(np.int8)
-        fc.timer = rng.uniform(0, 5, n)
-        fc.patience = rng.uniform(0, 2, n)
-        modes, timers, patience = fc.mode.copy(), fc.timer.copy(), fc.patience.copy()
-        wheels, _ = fc.step(s)
-        owner, other, eidx = directed_edges(s.edges, n)
-        for i in range(n):
-            w, _, m, t, pa = robot_step(robot_view(s, i, owner, other, eidx), int(modes[i]),
-                                        float(timers[i]), p, float(patience[i]))
-            np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
-            assert m == fc.mode[i]
-            assert t == pytest.approx(fc.timer[i]) and pa == pytest.approx(fc.patience[i])
 
 
 def test_follow_timeout_leaves_then_homes_again():
@@ -215,29 +169,60 @@ def test_decisions_ignore_robots_outside_the_connections():
     assert np.array_equal(w1[:3], w2[:3])
 
 
+def _force_on_0(x, p, inside=(True, True), linked=False, flags=(True, True)):
+    """The spring force (2,) on robot 0 at the origin from robot 1 at (x, 0), world frame
+    (= robot frame: yaw 0)."""
+    poses = [[0.0, 0.0, 0.0], [x, 0.0, 0.0]]
+    _, f = FlockController(p, 2).step(sensing(poses, [[0, 1]], [linked], list(inside),
+                                              flags=np.array(flags)))
+    return f[0]
+
+
 def test_cutoff_band_fades_non_link_springs_to_zero_at_the_cutoff():
     """With a band, a repulsion spring is continuous at D; a link's spring is not faded."""
     p = params(springs="delta", search="beta", cutoff=0.4, cutoff_band=0.1)
-    rel = np.array([[0.25, 0.0], [0.35, 0.0], [0.3999, 0.0], [0.45, 0.0]])
-    yes, no = np.ones(4, bool), np.zeros(4, bool)
-    rep = spring_terms(rel, yes, yes, no, p)[:, 0]
-    full = p.k_rep * (rel[:, 0] - p.L_rep)
-    assert rep[0] == pytest.approx(full[0])  # outside the band: the paper's spring
-    assert rep[1] == pytest.approx(0.5 * full[1])  # half way through the band
-    assert abs(rep[2]) < 2e-3 * abs(full[2]) and rep[3] == 0.0
-    att = spring_terms(rel, yes, yes, yes, p)[:, 0]
-    np.testing.assert_allclose(att, p.k_att * (rel[:, 0] - p.L_att))
+    for x, fade in ((0.25, 1.0), (0.35, 0.5), (0.45, 0.0)):
+        assert _force_on_0(x, p)[0] == pytest.approx(fade * p.k_rep * (x - p.L_rep))
+    assert abs(_force_on_0(0.3999, p)[0]) < 2e-3 * abs(p.k_rep * (0.3999 - p.L_rep))
+    for x in (0.25, 0.35, 0.45):
+        assert _force_on_0(x, p, linked=True)[0] == pytest.approx(p.k_att * (x - p.L_att))
 
 
 def test_structure_ignores_free_robots_but_free_robots_keep_away():
     p = params(springs="delta", search="beta", structure_ignores_free=True)
-    rel = np.array([[0.2, 0.0]])
-    on_structure = spring_terms(rel, np.array([True]), np.array([False]), np.array([False]), p)
-    on_free = spring_terms(-rel, np.array([False]), np.array([True]), np.array([False]), p)
-    assert np.all(on_structure == 0.0)
-    assert on_free[0, 0] == pytest.approx(-p.k_rep * (0.2 - p.L_rep))  # pushed away (+x)
-    inside = spring_terms(rel, np.array([True]), np.array([True]), np.array([False]), p)
-    assert inside[0, 0] == pytest.approx(p.k_rep * (0.2 - p.L_rep))  # structure pairs: as before
+    assert np.all(_force_on_0(0.2, p, inside=(True, False)) == 0.0)
+    # the free robot 0 is pushed away from robot 1 of the structure (-x)
+    assert _force_on_0(0.2, p, inside=(False, True))[0] == pytest.approx(
+        p.k_rep * (0.2 - p.L_rep))
+    # structure pairs: as before
+    assert _force_on_0(0.2, p)[0] == pytest.approx(p.k_rep * (0.2 - p.L_rep))
+
+
+def test_structure_repulsion_only_pushes_unlinked_structure_pairs_and_never_pulls():
+    p = params(springs="delta", search="beta", structure_repulsion_only=True)
+    assert _force_on_0(0.3, p)[0] == pytest.approx(p.k_rep * (0.3 - p.L_rep))  # < L_rep
+    assert np.all(_force_on_0(0.7, p) == 0.0)  # beyond L_rep: no pull
+    assert _force_on_0(0.7, p, linked=True)[0] == pytest.approx(p.k_att * (0.7 - p.L_att))
+    # a free robot's delta spring still pulls it towards L_rep
+    assert _force_on_0(0.7, p, inside=(False, True))[0] == pytest.approx(
+        p.k_rep * (0.7 - p.L_rep))
+
+
+def test_call_guidance_homes_towards_the_lowest_call():
+    """A free robot facing +x with the centre ahead (+x) and its connection with the lower
+    call behind it (-x): with call guidance it turns round (in place, at the search turn
+    rate, left or right), without it it drives ahead."""
+    poses = [[0.0, 0.0, 0.0], [-0.3, 0.0, 0.0], [5.0, 0.0, 0.0]]
+    s = sensing(poses, [[0, 1]], [False], [False, True, True])
+    s.centre = np.array([5.0, 0.0])
+    s.calls = np.array([4, 1, 0])
+    ahead, _ = FlockController(params(), 3).step(s)
+    assert ahead[0, 0] == pytest.approx(ahead[0, 1]) and ahead[0, 0] > 0
+    back, _ = FlockController(params(call_guidance=True), 3).step(s)
+    turn = 0.1 / 0.054  # search speed on the rim, rad/s
+    v = 0.1 * np.cos(np.pi)  # heading error pi: no reversing for HOME
+    np.testing.assert_allclose(sorted(back[0]), sorted([(v - turn * 0.045) / 0.015,
+                                                        (v + turn * 0.045) / 0.015]))
 
 
 def test_bending_pulls_an_inner_robot_to_its_partners_midpoint_and_sums_to_zero():

@@ -4,8 +4,7 @@ linked connections only), travel velocities in the motion controller, the push s
 
 import numpy as np
 
-from swarm_mj.controller import FlockController, robot_step, robot_view
-from swarm_mj.controller.flock import directed_edges
+from swarm_mj.controller import FlockController
 from swarm_mj.controller.locomotion import (
     NO_HEADING,
     HeadingRelay,
@@ -156,27 +155,27 @@ def test_leaders_head_for_the_goal_only_once_it_is_lit_and_free_robots_never_tra
     assert np.allclose(v2[1], [0.06, 0.08]) and np.all(v2[2] == 0)  # free leader: never
 
 
-def test_travel_adds_to_the_springs_identically_in_fast_path_and_reference():
-    rng = np.random.default_rng(7)
+def test_travel_adds_to_the_spring_velocity_of_driven_robots_only():
+    """Two linked robots of the structure at their free length (no spring force) and a
+    free robot far away: a travel velocity (0.06, 0.08) m/s (world frame) is driven as
+    it is (0.1 m/s, heading atan2(0.08, 0.06) for a robot facing that way: straight on;
+    facing +x: turning left); the free robot's travel does not move it."""
     p = params(springs="delta", search="beta")
-    for _ in range(10):
-        n = int(rng.integers(2, 20))
-        poses = np.column_stack([rng.uniform(0, 1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
-        pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                          if rng.random() < 0.2], dtype=np.int64).reshape(-1, 2)
-        s = sensing(poses, pairs, rng.random(len(pairs)) < 0.5, rng.random(n) < 0.6,
-                    flags=rng.random(n) < 0.5)
-        s.travel = np.where(s.in_structure[:, None], rng.uniform(-0.05, 0.05, (n, 2)), 0.0)
-        fc = FlockController(p, n)
-        wheels, _ = fc.step(s)
-        owner, other, eidx = directed_edges(s.edges, n)
-        for i in range(n):
-            w = robot_step(robot_view(s, i, owner, other, eidx), 0, 0.0, p)[0]
-            np.testing.assert_allclose(w, wheels[i], rtol=1e-12, atol=1e-12)
-        s.travel = None
-        still, _ = FlockController(p, n).step(s)
-        moving = s.in_structure & np.any(np.abs(wheels - still) > 0, axis=1)
-        assert moving.any()
+    heading = np.arctan2(0.08, 0.06)
+    poses = [[0.0, 0.0, heading], [0.2, 0.0, 0.0], [3.0, 3.0, 0.0]]
+    s = sensing(poses, [[0, 1]], [True], [True, True, False],
+                flags=np.array([True, True, False]))
+    s.travel = np.tile([0.06, 0.08], (3, 1))
+    wheels, _ = FlockController(p, 3).step(s)
+    np.testing.assert_allclose(wheels[0], [0.1 / 0.015] * 2, rtol=1e-12)
+    assert wheels[1, 1] > wheels[1, 0]  # facing +x: turns left towards the travel
+    s.travel = None
+    still, _ = FlockController(p, 3).step(s)
+    assert np.all(still[:2] == 0.0)  # at rest without it
+    s.travel = np.tile([0.06, 0.08], (3, 1))
+    s.travel[2] = [1.0, 0.0]
+    free, _ = FlockController(p, 3).step(s)
+    assert np.array_equal(free[2], still[2])
 
 
 def test_travel_decisions_ignore_robots_outside_the_linked_connections():

@@ -1,13 +1,9 @@
-"""The tick's fast paths give exactly (bit for bit) what the numpy calls they replace gave:
-squared-length thresholds for ``np.hypot(...) < limit``, binary search for ``np.isin``,
-sorted insertion for ``unique_pairs``, per-column sensor reductions, nested ``np.where``
-for ``np.select``."""
+"""The tick's fast paths against numpy's own functions: squared-length thresholds for
+``np.hypot(...) < limit``, binary search for ``np.isin``."""
 
 import numpy as np
 import pytest
 
-from swarm_mj.controller.drive import DriveParams, unicycle_to_wheels
-from swarm_mj.controller.flock import FlockController, directed_edges
 from swarm_mj.controller.local_stop_kernels import _shorter
 from swarm_mj.growth.neighbourhood import unique_pairs
 from swarm_mj.sim.edges import linked_edges
@@ -44,36 +40,3 @@ def test_linked_edges_match_isin(seed):
     ref = (np.isin(keys, np.minimum(a, b) * n + np.maximum(a, b)) if len(links) and len(edges)
            else np.zeros(len(edges), dtype=bool))
     assert np.array_equal(linked_edges(edges, links, n), ref)
-
-
-def test_unicycle_to_wheels_matches_reduction():
-    rng = np.random.default_rng(4)
-    p = DriveParams(0.015, 0.09, 10.0, 2.0, 0.001)
-    v, w = rng.normal(0, 0.3, 3000), rng.normal(0, 10, 3000)
-    v[:3] = [np.nan, 0.0, 1e3]
-    half = 0.5 * p.axle_track
-    wheels = np.stack([(v - w * half) / p.wheel_radius, (v + w * half) / p.wheel_radius], -1)
-    peak = np.max(np.abs(wheels), axis=-1, keepdims=True)
-    scale = np.where(peak > p.max_wheel_speed, p.max_wheel_speed / np.maximum(peak, 1e-300), 1.0)
-    assert np.array_equal(unicycle_to_wheels(v, w, p), wheels * scale, equal_nan=True)
-
-
-def test_lowest_calls_matches_unique():
-    rng = np.random.default_rng(5)
-    n = 200
-    edges = unique_pairs(rng.integers(0, n, (600, 2)), n)
-    edges = edges[edges[:, 0] != edges[:, 1]]
-    owner, other, _ = directed_edges(edges, n)
-
-    class S:
-        calls = rng.integers(0, 6, n)
-        in_structure = rng.random(n) < 0.2
-
-    who, rows = FlockController._lowest_calls(None, S, owner, other)
-    key = S.calls[other]
-    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
-    lowest = np.repeat(np.minimum.reduceat(key, starts), np.diff(np.r_[starts, len(owner)]))
-    cand = np.flatnonzero(key == lowest)
-    firsts = cand[np.unique(owner[cand], return_index=True)[1]]
-    use = ~S.in_structure[owner[firsts]] & (key[firsts] < S.calls[owner[firsts]])
-    assert np.array_equal(who, owner[firsts][use]) and np.array_equal(rows, firsts[use])
