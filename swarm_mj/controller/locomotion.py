@@ -11,14 +11,12 @@ travel velocity ``speed * (cos h, sin h)`` to its spring velocity (``controller.
 the whole structure translates while the springs keep its shape; a robot whose heading
 is lost (its links cut) stops travelling and is pulled by its springs only.
 
-Two paths compute the same thing, as everywhere in the controllers:
-
-- :func:`relay_agent`, the reference: one robot from its own view (is it a leader, its
-  bearing to the goal, its linked connections' last hop counts and headings);
-- :meth:`HeadingRelay.step`, all robots at once from the bulk arrays; a test checks both.
+:meth:`HeadingRelay.step` computes it for all robots at once from the bulk arrays, each
+robot from its own view (is it a leader, its bearing to the goal, its linked connections'
+last hop counts and headings).
 
 With ``square`` (``[locomotion] square``), a leader also turns the structure: it measures
-the line through its linked connections (:func:`square_turn`) and commands a turn rate
+the line through its linked connections (:func:`square_turns`) and commands a turn rate
 that brings that line square to its heading; the rate and the leader's own position (the
 pivot) travel with the heading, and every robot adds ``turn * perp(position - pivot)`` to
 its travel velocity, so that the structure rotates about the leader as one.
@@ -110,62 +108,18 @@ def push_bearing(pos: np.ndarray, obj: np.ndarray, goal: np.ndarray, p: Locomoti
     return np.where(carried, ua + turn, bearing), aligned
 
 
-def relay_source(is_leader: bool, nbr_hop: np.ndarray) -> int:
-    """Whose message one robot takes this tick (the reference): -1 its own (a leader),
-    -2 none, else the position in ``nbr_hop`` (k,) (its linked connections' last hop
-    counts, in neighbour (robot index) order) of the first with the lowest hop count."""
-    if is_leader:
-        return -1
-    best, src = NO_HEADING, -2
-    for j, hop in enumerate(nbr_hop):
-        if hop + 1 < best and hop < NO_HEADING:
-            best, src = int(hop) + 1, j
-    return src
-
-
-def relay_agent(is_leader: bool, bearing: float, nbr_hop: np.ndarray,
-                nbr_heading: np.ndarray) -> tuple[int, float]:
-    """One robot's ``(hop, heading)`` this tick (the reference).
-
-    Args:
-        is_leader: it has the leader role, is in the structure and senses the goal.
-        bearing: its bearing to the goal, rad, arena frame (used by a leader only).
-        nbr_hop: (k,) last tick's hop counts of its linked connections, in neighbour
-            (robot index) order.
-        nbr_heading: (k,) their last headings, rad.
-    """
-    src = relay_source(is_leader, nbr_hop)
-    if src == -1:
-        return 0, float(bearing)
-    if src == -2:
-        return NO_HEADING, float("nan")
-    return int(nbr_hop[src]) + 1, float(nbr_heading[src])
-
-
-def square_turn(nbr_rel: np.ndarray, heading: float, gain: float) -> float:
-    """The turn rate (rad/s, counter-clockwise) a leader commands so that the line through
-    its linked connections becomes square to its heading (the reference, one leader from its
-    own view; :func:`square_turns` is the fast path).
-
-    ``nbr_rel`` (k, 2): its linked connections' positions relative to it, arena frame, m;
-    the line is their principal direction (k >= 2; fewer: no turn). With phi the angle
-    from the heading's normal to that line, folded into [-pi/2, pi/2), the rate is
-    ``-gain * phi``: a body that trails on one side of the leader is brought level."""
-    if len(nbr_rel) < 2 or gain <= 0.0:
-        return 0.0
-    c = nbr_rel - nbr_rel.mean(axis=0)
-    cov = fpmath.matmul(c.T, c)
-    # the principal direction of a symmetric 2 x 2 matrix, in closed form
-    ang = 0.5 * fpmath.arctan2(2.0 * cov[0, 1], cov[0, 0] - cov[1, 1])
-    phi = (ang - (heading + 0.5 * np.pi) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
-    return float(-gain * phi)
-
-
 def square_turns(pos: np.ndarray, who: np.ndarray, heading: np.ndarray, linked: np.ndarray,
                  gain: float) -> np.ndarray:
-    """(N,) :func:`square_turn` of every robot in ``who`` (N,) bool at once (0 elsewhere),
-    from ``pos`` (N, 2) m, ``heading`` (N,) rad and ``linked`` (K, 2) int (connections
-    i < j whose two ends are linked): the fast path, O(N + K)."""
+    """(N,) turn rates (rad/s, counter-clockwise) of the robots in ``who`` (N,) bool (0
+    elsewhere) that bring the line through each one's linked connections square to its
+    heading, from ``pos`` (N, 2) m, ``heading`` (N,) rad and ``linked`` (K, 2) int
+    (connections i < j whose two ends are linked), O(N + K).
+
+    The line is the principal direction of the connections' positions relative to the
+    robot (k >= 2; fewer: no turn), from the closed form of the 2 x 2 scatter matrix
+    about their mean. With phi the angle from the heading's normal to that line, folded
+    into [-pi/2, pi/2), the rate is ``-gain * phi``: a body that trails on one side of the
+    leader is brought level."""
     n = len(pos)
     turn = np.zeros(n)
     e = np.asarray(linked, dtype=np.int64).reshape(-1, 2)
@@ -194,7 +148,7 @@ def square_turns(pos: np.ndarray, who: np.ndarray, heading: np.ndarray, linked: 
 
 @dataclass
 class HeadingRelay:
-    """The heading relay of all N robots (the fast path).
+    """The heading relay of all N robots.
 
     ``hop`` (N,) int64 and ``heading`` (N,) rad: each robot's state after the last tick;
     ``turn`` (N,) rad/s and ``pivot`` (N, 2) m: the turn rate and the leader's position

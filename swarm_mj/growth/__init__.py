@@ -16,8 +16,8 @@ Beside them: :mod:`.expr_nodes` (the expression nodes and their two evaluators, 
 :mod:`.expr` builds), :mod:`.compiled_genome` (the :class:`Genome` a file compiles to, and
 applying its rules), :mod:`.agents` (the protocol's message kinds and per-agent records),
 :mod:`.handlers` (what one agent does in a step), :mod:`.checks` (the engine's read-only
-queries), :mod:`.repair` (self-repair), :mod:`.retriangulate`, :mod:`.delaunay_kernels`
-and :mod:`.pairwise_sum_kernels` (the flip-repaired Delaunay graph, compiled). Submodules import
+queries), :mod:`.repair` (self-repair), :mod:`.retriangulate` and
+:mod:`.delaunay_kernels` (the flip-repaired Delaunay graph, compiled). Submodules import
 each other, never this package.
 """
 

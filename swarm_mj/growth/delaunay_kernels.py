@@ -5,11 +5,10 @@ in rounds: every edge tested in the first round, then the edges of the triangles
 independent flips chosen by the lowest claim on their six triangles; failures in a fixed
 order of precedence (:data:`WHY`). No fused multiply-add (numba without ``fastmath``),
 so every orientation and in-circle sign is the same on every CPU. The two sums of the
-last checks (the hull's turns, the triangles' areas) are numpy's pairwise summation,
-replayed (:func:`~swarm_mj.growth.pairwise_sum_kernels.pairwise_sum`), as the first (numpy)
-form of the repair summed them; ``atan2`` of each hull turn is the C library's. The turns
-of a closed polygon add up to a multiple of 2 pi within ~1e-13, and the test asks whether
-that multiple is -1 with a tolerance of 1e-6. The tests check the result against Qhull.
+last checks (the hull's turns, the triangles' areas) are running sums, tested with wide
+tolerances (1e-6 rad for a multiple of 2 pi that is exact to ~1e-13; 1e-9 relative for
+the areas); ``atan2`` of each hull turn is the C library's. The tests check the result
+against Qhull.
 
 :func:`pruned_graph` builds the pruned graph's arrays from the repaired triangulation in
 O(E) (per-vertex buckets, each sorted by insertion; degrees are ~6): the arrays that
@@ -27,8 +26,6 @@ import math
 
 import numba
 import numpy as np
-
-from swarm_mj.growth.pairwise_sum_kernels import pairwise_sum
 
 #: :func:`repair`'s return codes, and what :class:`DelaunayCache` calls them.
 OK = 0
@@ -66,8 +63,10 @@ def _classify(t, x, y, tf, n, tol_o, real, o_tri, inv) -> bool:
 
 @numba.njit(cache=True)
 def _hull_ok(x, y, tf, nf, n, real, o_tri) -> int:
-    """The last two checks of a repair: ``_hull_turns_once`` (else 5, "hull") and
-    ``_covers_hull`` (else 6, "area"); 0 when both hold."""
+    """The last two checks of a repair: the ghost triangles' edges form one closed polygon
+    turning 2 pi in all (its turns were each checked convex: one convex polygon, gone round
+    once; else 5, "hull"), and the real triangles' areas add up to the hull's (else 6,
+    "area"); 0 when both hold."""
     nt = len(real)
     g = np.empty(nt, dtype=np.int64)
     h = 0
@@ -98,29 +97,27 @@ def _hull_ok(x, y, tf, nf, n, real, o_tri) -> int:
         seen[k] += 1
         if seen[k] > 1:
             return 5
-    turn = np.empty(h)
+    # the turns of the closed hull polygon add up to -2 pi (once round)
+    total = 0.0
     for i in range(h):
         k = pos[nxt[i]]
         e0, e1 = x[b[i]] - x[a[i]], y[b[i]] - y[a[i]]
         f0, f1 = x[b[k]] - x[a[k]], y[b[k]] - y[a[k]]
-        turn[i] = math.atan2(e0 * f1 - e1 * f0, e0 * f0 + e1 * f1)
-    if not abs(pairwise_sum(turn, 0, h) + 2.0 * np.pi) < 1e-6:
+        total += math.atan2(e0 * f1 - e1 * f0, e0 * f0 + e1 * f1)
+    if not abs(total + 2.0 * np.pi) < 1e-6:
         return 5
-    # the real triangles' areas add up to the hull's (shoelace over the ghosts' edges)
-    cr = np.empty(h)
+    # the real triangles' areas add up to the hull's (shoelace over the ghosts' edges), to
+    # 1e-9 relative
+    hull = 0.0
     x0, y0 = x[0], y[0]
     for i in range(h):
         a0, a1 = x[a[i]] - x0, y[a[i]] - y0
         b0, b1 = x[b[i]] - x0, y[b[i]] - y0
-        cr[i] = a0 * b1 - a1 * b0
-    hull = -pairwise_sum(cr, 0, h)
-    areas = np.empty(nt - h)
-    k = 0
+        hull -= a0 * b1 - a1 * b0
+    inside = 0.0
     for t in range(nt):
         if real[t]:
-            areas[k] = o_tri[t]
-            k += 1
-    inside = pairwise_sum(areas, 0, k)
+            inside += o_tri[t]
     return 0 if abs(inside - hull) <= 1e-9 * abs(hull) else 6
 
 

@@ -1,6 +1,6 @@
-"""Locomotion: the heading relay (fast path = per-robot reference, one hop per tick, over
-linked connections only), travel velocities in the motion controller, the push steering
-(carrying an object), and locality."""
+"""Locomotion: the heading relay (one hop per tick, over linked connections only, the lowest
+hop then the lowest index), travel velocities in the motion controller, the push steering
+(carrying an object), and locality; cases worked by hand."""
 
 import numpy as np
 
@@ -11,69 +11,35 @@ from swarm_mj.controller.locomotion import (
     Locomotion,
     LocomotionParams,
     push_bearing,
-    relay_agent,
-    relay_source,
-    square_turn,
     square_turns,
 )
 from tests.controller.test_flock import params, sensing
 
 
-def reference_step(hop, heading, leaders, bearing, linked, n):
-    """Every robot from its own view: its linked connections' last hop and heading."""
-    new_hop, new_heading = np.full(n, NO_HEADING), np.full(n, np.nan)
-    for i in range(n):
-        nbrs = sorted({int(b) for a, b in linked if a == i} | {int(a) for a, b in linked
-                                                             if b == i})
-        new_hop[i], new_heading[i] = relay_agent(bool(leaders[i]), float(bearing[i]),
-                                                 hop[nbrs], heading[nbrs])
-    return new_hop, new_heading
-
-
-def random_tick(rng, n):
-    """One tick's random input of the relay over ``n`` robots: (K, 2) linked pairs (i < j),
-    (n,) leader flags (1 in 10), (n,) leaders' bearings in rad."""
-    pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                      if rng.random() < 0.25], dtype=np.int64).reshape(-1, 2)
-    return pairs, rng.random(n) < 0.1, rng.uniform(-np.pi, np.pi, n)
-
-
-def test_fast_relay_equals_per_robot_reference_on_random_graphs():
-    rng = np.random.default_rng(5)
-    for _ in range(20):
-        n = int(rng.integers(1, 25))
-        relay = HeadingRelay(n)
-        for _tick in range(6):
-            pairs, leaders, bearing = random_tick(rng, n)
-            want = reference_step(relay.hop, relay.heading, leaders, bearing, pairs, n)
-            relay.step(leaders, bearing, pairs)
-            assert relay.hop.tolist() == want[0].tolist()
-            np.testing.assert_array_equal(relay.heading, want[1])
-
-
-def test_turn_and_pivot_travel_with_the_heading_as_the_per_robot_reference_says():
-    """``square``: a leader's turn rate and position go with its heading, from the same
-    linked connection (the one with the lowest hop count, ties the lowest index)."""
-    rng = np.random.default_rng(11)
-    for _ in range(20):
-        n = int(rng.integers(1, 25))
-        relay = HeadingRelay(n)
-        for _tick in range(6):
-            pairs, leaders, bearing = random_tick(rng, n)
-            turn, pivot = rng.uniform(-0.2, 0.2, n), rng.uniform(-1, 1, (n, 2))
-            want_turn, want_pivot = np.zeros(n), np.full((n, 2), np.nan)
-            for i in range(n):
-                nbrs = sorted({int(b) for a, b in pairs if a == i}
-                              | {int(a) for a, b in pairs if b == i})
-                src = relay_source(bool(leaders[i]), relay.hop[nbrs])
-                if src == -1:
-                    want_turn[i], want_pivot[i] = turn[i], pivot[i]
-                elif src >= 0:
-                    want_turn[i] = relay.turn[nbrs[src]]
-                    want_pivot[i] = relay.pivot[nbrs[src]]
-            relay.step(leaders, bearing, pairs, turn, pivot)
-            np.testing.assert_array_equal(relay.turn, want_turn)
-            np.testing.assert_array_equal(relay.pivot, want_pivot)
+def test_the_lowest_hop_wins_then_the_lowest_index_and_turn_and_pivot_go_with_it():
+    """Leaders 1 and 2 (bearings 0.1, 0.2; turns 0.3, -0.3; pivots their positions); each
+    robot takes last tick's hop of a linked connection, one more. Robot 0, linked to both
+    leaders, takes leader 1's (the lower index); robot 3, linked to robot 0 and to robot 4,
+    takes robot 0's a tick later, robot 4 robot 3's."""
+    relay = HeadingRelay(5)
+    linked = np.array([[0, 1], [0, 2], [0, 3], [3, 4]])
+    leaders = np.array([False, True, True, False, False])
+    bearing = np.array([9.0, 0.1, 0.2, 9.0, 9.0])
+    turn = np.array([9.0, 0.3, -0.3, 9.0, 9.0])
+    pivot = np.arange(10.0).reshape(5, 2)
+    hops = []
+    for _ in range(4):
+        relay.step(leaders, bearing, linked, turn, pivot)
+        hops.append(relay.hop.tolist())
+    no = NO_HEADING
+    assert hops == [[no, 0, 0, no, no], [1, 0, 0, no, no], [1, 0, 0, 2, no], [1, 0, 0, 2, 3]]
+    np.testing.assert_array_equal(relay.heading, [0.1, 0.1, 0.2, 0.1, 0.1])
+    np.testing.assert_array_equal(relay.turn, [0.3, 0.3, -0.3, 0.3, 0.3])
+    np.testing.assert_array_equal(relay.pivot, [[2.0, 3.0], [2.0, 3.0], [4.0, 5.0],
+                                                [2.0, 3.0], [2.0, 3.0]])
+    relay.step(np.zeros(5, dtype=bool), bearing, linked)  # the leaders lose the goal
+    assert relay.hop.tolist() == [1, 2, 2, 2, 3]
+    np.testing.assert_array_equal(relay.heading, [0.1, 0.1, 0.1, 0.1, 0.1])
 
 
 def test_a_held_turn_adds_a_rotation_about_the_pivot_to_the_travel():
@@ -87,6 +53,17 @@ def test_a_held_turn_adds_a_rotation_about_the_pivot_to_the_travel():
     # the heading's 0.05 m/s along x, plus 0.1 rad/s counter-clockwise about robot 0
     np.testing.assert_allclose(vel, [[0.05, 0.0], [0.02, 0.0], [-0.01, 0.0]], atol=1e-12)
     np.testing.assert_allclose(relay.velocities(0.05), [[0.05, 0.0]] * 3)  # no positions
+
+
+def square_turn(rel, heading, gain):
+    """The turn rate of a leader at the origin whose linked connections are at ``rel``."""
+    k = len(rel)
+    pos = np.concatenate([[[0.0, 0.0]], rel])
+    linked = np.array([[0, j] for j in range(1, k + 1)], dtype=np.int64).reshape(-1, 2)
+    who = np.r_[True, np.zeros(k, dtype=bool)]
+    turns = square_turns(pos, who, np.full(k + 1, heading), linked, gain)
+    assert np.all(turns[1:] == 0.0)
+    return turns[0]
 
 
 def test_square_turn_brings_the_line_through_the_linked_connections_level():
@@ -105,22 +82,6 @@ def test_square_turn_brings_the_line_through_the_linked_connections_level():
     fold = np.array([[0.1, 0.11], [0.1, -0.11], [0.2, 0.2], [0.2, -0.2]])
     assert np.isclose(square_turn(fold, 0.0, 0.2), 0.0, atol=1e-12)
     assert square_turn(rel[:1], heading, 0.2) == 0.0 and square_turn(rel, heading, 0.0) == 0.0
-
-
-def test_bulk_square_turns_equal_each_leaders_own_square_turn():
-    rng = np.random.default_rng(4)
-    for _ in range(20):
-        n = int(rng.integers(1, 25))
-        pos = rng.uniform(-1, 1, (n, 2))
-        pairs = np.array([(i, j) for i in range(n) for j in range(i + 1, n)
-                          if rng.random() < 0.25], dtype=np.int64).reshape(-1, 2)
-        who, heading = rng.random(n) < 0.4, rng.uniform(-np.pi, np.pi, n)
-        fast = square_turns(pos, who, heading, pairs, 0.2)
-        for i in range(n):
-            nbrs = sorted({int(b) for a, b in pairs if a == i}
-                          | {int(a) for a, b in pairs if b == i})
-            want = square_turn(pos[nbrs] - pos[i], float(heading[i]), 0.2) if who[i] else 0.0
-            assert np.isclose(fast[i], want, rtol=1e-9, atol=1e-12)
 
 
 def test_heading_travels_one_hop_per_tick_along_the_links_and_not_beyond_a_cut():

@@ -1,15 +1,14 @@
 """The compiled Delaunay kernels (:mod:`swarm_mj.growth.delaunay_kernels`) against Qhull
 (``scipy.spatial.Delaunay``, through ``pruned_delaunay`` without a cache): the repair fails
 for the reason it should and proves only what Qhull gives, the graph arrays are Qhull's
-(``np.array_equal``, dtypes, shapes) at every cutoff and size; and their sum is
-``np.sum``, bit for bit. Moving flocks and degenerate inputs: test_retriangulate.py."""
+(``np.array_equal``, dtypes, shapes) at every cutoff and size. Moving flocks and
+degenerate inputs: test_retriangulate.py."""
 
 import numpy as np
 import pytest
 
 from swarm_mj.growth.delaunay_kernels import pruned_graph
 from swarm_mj.growth.neighbourhood import Graph, pruned_delaunay
-from swarm_mj.growth.pairwise_sum_kernels import pairwise_sum
 from swarm_mj.growth.retriangulate import DelaunayCache
 
 
@@ -18,13 +17,6 @@ def _same_graph(a, b):
     for name in ("edges", "indptr", "indices"):
         x, y = getattr(a, name), getattr(b, name)
         assert x.dtype == y.dtype and x.shape == y.shape and np.array_equal(x, y), name
-
-
-def test_pairwise_sum_is_numpy_sum():
-    rng = np.random.default_rng(0)
-    for m in [*range(0, 300), 1000, 1029, 4097, 8192, 8193, 20011]:
-        a = rng.normal(size=m + 5) * 10.0 ** rng.integers(-8, 8, m + 5)
-        assert pairwise_sum(a, 3, m) == np.sum(a[3:3 + m])
 
 
 def _walk(n, ticks, step, seed):
