@@ -71,16 +71,13 @@ class FlockController:
     mode: np.ndarray = field(init=False)
     timer: np.ndarray = field(init=False)
     patience: np.ndarray = field(init=False)
-    _columns: tuple = field(init=False, repr=False)
-    _dirs: np.ndarray = field(init=False, repr=False)
+    _records: tuple = field(init=False, repr=False)
 
     def __post_init__(self):
         self.mode = np.full(self.n, HOME, dtype=np.int8)
         self.timer = np.zeros(self.n)
         self.patience = np.zeros(self.n)
-        self._columns = _sensor_columns(self.params)
-        a = self.params.ir_angles
-        self._dirs = np.ascontiguousarray(np.stack([fpmath.cos(a), fpmath.sin(a)], axis=1))
+        self._records = self.params.kernel_records()
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
         """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``
@@ -99,29 +96,23 @@ class FlockController:
         calls = _NO_INTS if s.calls is None else np.ascontiguousarray(s.calls, dtype=np.int64)
         drift = _NO_ROWS if s.drift is None else np.ascontiguousarray(s.drift, dtype=float)
         travel = _NO_ROWS if s.travel is None else np.ascontiguousarray(s.travel, dtype=float)
+        ir = np.ascontiguousarray(s.ir, dtype=float)
+        springs, search = self._records
         force, world_force, driven, xs, ys, speeds = mk.commands(
             poses, cos, sin, pairs, eidx, both_ways, _bools(s.linked), _bools(s.in_structure),
             _bools(s.flags), calls, s.calls is not None,
             _NO_ROWS if bend is None else bend, bend is not None, drift, s.drift is not None,
-            travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float),
-            p.springs == "delta", p.structure_ignores_free, p.structure_repulsion_only,
-            p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band, p.gain, p.speed_max,
-            p.call_drift, p.call_guidance, p.search == "beta", p.search_speed,
-            np.ascontiguousarray(s.ir, dtype=float), self._dirs, p.contact_stop,
-            p.contact_stop_drift)
+            travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float), ir,
+            springs)
         err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
         along = fpmath.cos(err)
-        front, right = self._columns
         wheels, self.mode, self.timer, self.patience = mk.wheels_and_search(
-            driven, err, back, along, speeds, np.ascontiguousarray(s.ir, dtype=float),
-            _bools(s.requests), np.ascontiguousarray(self.mode, dtype=np.int8),
+            driven, err, back, along, speeds, ir, _bools(s.requests),
+            np.ascontiguousarray(self.mode, dtype=np.int8),
             np.ascontiguousarray(self.timer, dtype=float),
             np.ascontiguousarray(self.patience, dtype=float),
             _NO_BOOLS if s.undamped is None else _bools(s.undamped), s.undamped is not None,
-            front, right, p.search == "alpha", p.control_period, p.wait_time, p.lost_time,
-            p.follow_timeout, p.leave_time, p.ir_range, p.drive.deadband, p.drive.turn_gain,
-            p.search_speed, p.search_turn_rate, p.follow_gain, p.follow_distance,
-            0.5 * p.drive.axle_track, p.drive.wheel_radius, p.drive.max_wheel_speed)
+            search)
         return wheels, world_force
 
 
@@ -133,12 +124,6 @@ _NO_ROWS = np.zeros((0, 2))
 def _bools(a) -> np.ndarray:
     """``a`` as a contiguous bool array (no copy when it is one)."""
     return np.ascontiguousarray(a, dtype=bool)
-
-
-def _sensor_columns(p: MotionParams) -> tuple[np.ndarray, np.ndarray]:
-    """The int64 columns of the front and right sensors (``p.front``, ``p.right``)."""
-    return (np.flatnonzero(p.front).astype(np.int64),
-            np.flatnonzero(p.right).astype(np.int64))
 
 
 def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndarray | None:

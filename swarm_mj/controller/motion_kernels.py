@@ -9,12 +9,6 @@ connections' rows only. The transcendental functions (``atan2``, ``cos``, ``sin`
 between the kernels, through :mod:`swarm_mj.fpmath` (the C library's values on every
 CPU); ``np.hypot`` is the C library's ``hypot``.
 
-``motion.contact_stop`` (:func:`without_contacts`): a robot squeezed against a wall or
-another robot keeps commanding a push into the contact and rocks in place, so large flocks
-never come to rest (docs/settling.md). With ``contact_stop`` > 0 the IR readings below it
-are contacts, and the spring command loses what pushes into them, as a bumper would make
-it.
-
 Kernels (N robots, E connections, D = 2E directed rows):
 
 - :func:`sorted_distinct`: whether the connections are sorted distinct rows ``i < j``:
@@ -28,6 +22,14 @@ Kernels (N robots, E connections, D = 2E directed rows):
   from the commands' angles;
 - :func:`wheels_and_search`: the search state machine, the unicycle commands and the wheel
   speeds.
+
+Per robot or per connection, the kernels call the scalar functions of
+:mod:`swarm_mj.controller.robot_kernels` (the spring term, the contact stop, the search
+state machine, the unicycle command, the wheel speeds), whose ``.py_func`` is the readable
+reference. The parameters travel as records,
+:class:`~swarm_mj.controller.motion_records.SpringParams` and
+:class:`~swarm_mj.controller.motion_records.SearchParams`, built once per controller
+(``MotionParams.kernel_records``).
 """
 
 from __future__ import annotations
@@ -35,51 +37,13 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
-
-
-@numba.njit(cache=True)
-def _clip(x, lo, hi):
-    """``x`` clipped to ``[lo, hi]`` (NaN stays NaN)."""
-    if x < lo:
-        x = lo
-    if x > hi:
-        x = hi
-    return x
-
-
-@numba.njit(cache=True)
-def _feasible(vx, vy, hit, dirs):
-    """Whether the command (vx, vy) pushes into no contact (``hit`` (8,) bool, the sensor
-    directions ``dirs`` (8, 2)), to rounding (components up to 1e-12 m/s allowed)."""
-    for k in range(dirs.shape[0]):
-        if hit[k] and vx * dirs[k, 0] + vy * dirs[k, 1] > 1e-12:
-            return False
-    return True
-
-
-@numba.njit(cache=True)
-def without_contacts(vx, vy, ir, dirs, contact_stop):
-    """A spring command (vx, vy), robot frame, m/s, less what pushes into what the robot
-    touches (``motion.contact_stop``; module docs): the IR
-    sensors whose reading (``ir`` (8,), m) is below ``contact_stop`` (m) are contacts,
-    ``dirs`` (8, 2) their directions; the command becomes the nearest one with no positive
-    component along any contact's direction: the command itself, its projection onto one
-    contact's edge (the nearest such that pushes into no other), or zero."""
-    hit = np.empty(dirs.shape[0], dtype=np.bool_)
-    for k in range(dirs.shape[0]):
-        hit[k] = ir[k] < contact_stop
-    if _feasible(vx, vy, hit, dirs):
-        bx, by, gap = vx, vy, 0.0
-    else:
-        bx, by, gap = 0.0, 0.0, np.hypot(vx, vy)
-    for k in range(dirs.shape[0]):
-        comp = vx * dirs[k, 0] + vy * dirs[k, 1]
-        fx = vx - comp * dirs[k, 0]
-        fy = vy - comp * dirs[k, 1]
-        if hit[k] and comp > 0.0 and comp < gap and _feasible(fx, fy, hit, dirs):
-            bx, by, gap = fx, fy, comp
-    return bx, by
+from swarm_mj.controller.robot_kernels import (
+    search_step,
+    spring_term,
+    unicycle,
+    wheel_speeds,
+    without_contacts,
+)
 
 
 @numba.njit(cache=True)
@@ -108,10 +72,7 @@ def _rel(poses, cos, sin, i, j):
 
 @numba.njit(cache=True)
 def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, calls, has_calls,
-             bend, has_bend, extra, has_extra, travel, has_travel, centre,
-             delta, ignores_free, repulsion_only, k_att, L_att, k_rep, L_rep, cutoff,
-             cutoff_band, gain, speed_max, call_drift, call_guidance, beta, search_speed,
-             ir, dirs, contact_stop, contact_stop_drift):
+             bend, has_bend, extra, has_extra, travel, has_travel, centre, ir, cp):
     """Springs, drifts and the velocity command of every robot.
 
     Args:
@@ -127,10 +88,8 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         extra, travel: (N, 2) world-frame drift and travel velocities, m/s (used with
             ``has_extra``, ``has_travel``).
         centre: (2,) the flock centre, m.
-        ir: (N, 8) IR ranges, m; dirs: (8, 2) the sensors' directions (used with
-            ``contact_stop > 0``: :func:`without_contacts`).
-        The rest: :class:`MotionParams` fields (``delta``: springs = "delta"; ``beta``:
-            search = "beta").
+        ir: (N, 8) IR ranges, m (used with ``contact_stop > 0``: :func:`without_contacts`).
+        cp: the :class:`~swarm_mj.controller.motion_records.SpringParams`.
 
     Returns:
         ``(force (N, 2) robot frame, world_force (N, 2), driven (N,) bool, xs, ys,
@@ -155,27 +114,10 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         else:
             i, j = pairs[r, 0], pairs[r, 1]
             lk = linked[eidx[r]]
-        si = inside[i]
         rx, ry = _rel(poses, cos, sin, i, j)
-        d = np.hypot(rx, ry)
-        both = si and inside[j]
-        att = both and lk
-        free_spring = (not both) and delta
-        if ignores_free:
-            free_spring = free_spring and not si
-        rep = (both and not lk) or free_spring
-        if repulsion_only:
-            rep = rep and not (both and not lk and d > L_rep)
-        k = k_att if att else (k_rep if rep else 0.0)
-        length = L_att if att else L_rep
-        if cutoff_band > 0.0 and not att:
-            k = k * _clip((cutoff - d) / cutoff_band, 0.0, 1.0)
-        if d > 0.0:
-            mag = k * (d - length) / d
-        else:
-            mag = 0.0
-        force[i, 0] += rx * mag
-        force[i, 1] += ry * mag
+        fx, fy = spring_term(rx, ry, inside[i], inside[j], lk, cp)
+        force[i, 0] += fx
+        force[i, 1] += fy
         if has_calls:
             key = calls[j]
             if not seen[i] or key < best[i]:
@@ -191,6 +133,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
     xs = np.empty(n)
     ys = np.empty(n)
     speeds = np.empty(n)
+    call_drift, contact_stop = cp.call_drift, cp.contact_stop
     with_drift = (has_calls and call_drift > 0.0) or has_extra or has_travel
     for i in range(n):
         c, s = cos[i], sin[i]
@@ -201,10 +144,10 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
             force[i, 0], force[i, 1] = fx, fy
         world_force[i, 0] = c * fx - s * fy
         world_force[i, 1] = s * fx + c * fy
-        dr = (inside[i] or flags[i]) if beta else inside[i]
+        dr = (inside[i] or flags[i]) if cp.beta else inside[i]
         driven[i] = dr
         if not dr:  # HOME (and LEAVE): towards the guide, the centre or the lowest call
-            if has_calls and call_guidance and has_low[i]:
+            if has_calls and cp.call_guidance and has_low[i]:
                 gx, gy = _rel(poses, cos, sin, i, best_of[i])
             else:
                 ex = centre[0] - poses[i, 0]
@@ -213,7 +156,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 gy = -s * ex + c * ey
             norm = np.hypot(gx, gy)
             if norm > 1e-9:
-                q = search_speed / norm
+                q = cp.search_speed / norm
                 hx, hy = gx * q, gy * q
             else:
                 hx, hy = 0.0, 0.0
@@ -246,19 +189,19 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 dx, dy = dx + tx, dy + ty
             else:
                 dx, dy = tx, ty
-        vx = gain * fx
-        vy = gain * fy
-        if contact_stop > 0.0 and with_drift and not contact_stop_drift:
+        vx = cp.gain * fx
+        vy = cp.gain * fy
+        if contact_stop > 0.0 and with_drift and not cp.contact_stop_drift:
             # the springs only: a drift may still push through a contact
-            vx, vy = without_contacts(vx, vy, ir[i], dirs, contact_stop)
+            vx, vy = without_contacts(vx, vy, ir[i], cp.dirs, contact_stop)
         if with_drift:
             vx = vx + dx
             vy = vy + dy
-        if contact_stop > 0.0 and (contact_stop_drift or not with_drift):
-            vx, vy = without_contacts(vx, vy, ir[i], dirs, contact_stop)
+        if contact_stop > 0.0 and (cp.contact_stop_drift or not with_drift):
+            vx, vy = without_contacts(vx, vy, ir[i], cp.dirs, contact_stop)
         speed = np.hypot(vx, vy)
-        if speed > speed_max:
-            cap = speed_max / speed
+        if speed > cp.speed_max:
+            cap = cp.speed_max / speed
             vx = vx * cap
             vy = vy * cap
             speed = np.hypot(vx, vy)
@@ -289,18 +232,9 @@ def heading_errors(angle, reverse):
 
 @numba.njit(cache=True)
 def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, timer, patience,
-                      undamped, has_undamped, front_cols, right_cols, alpha, dt, wait_time,
-                      lost_time, follow_timeout, leave_time, ir_range, deadband, turn_gain,
-                      search_speed, turn, follow_gain, follow_distance, half_axle,
-                      wheel_radius, max_wheel_speed):
-    """The search state machine, the unicycle commands and the wheel speeds of N robots.
-
-    A driven robot (or one in HOME or LEAVE) drives along its command (:func:`commands`)
-    at ``turn_gain * err`` rad/s, at its speed times ``cos(err)`` (backwards where
-    ``back``), unless slower than the deadband (none for a driven ``undamped`` robot); a
-    free robot's turn is capped at the search turn rate. FOLLOW: an obstacle ahead, turn
-    left in place; on the right, keep ``follow_distance`` from it; lost, arc right. The
-    wheel speeds are scaled down together to ``max_wheel_speed``.
+                      undamped, has_undamped, sp):
+    """The search state machine (:func:`search_step`), the unicycle commands
+    (:func:`unicycle`) and the wheel speeds (:func:`wheel_speeds`) of N robots.
 
     Args:
         driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:
@@ -308,9 +242,7 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
             (:func:`commands`, :func:`heading_errors`).
         ir: (N, 8) m; requests: (N,) bool; mode (N,) int8, timer, patience (N,) s.
         undamped: (N,) bool (used with ``has_undamped``).
-        front_cols, right_cols: int64 sensor columns of ``MotionParams.front`` / ``right``.
-        The rest: :class:`MotionParams` fields (``turn`` = ``search_turn_rate``,
-        ``half_axle`` = half the axle track).
+        sp: the :class:`~swarm_mj.controller.motion_records.SearchParams`.
 
     Returns:
         ``(wheels (N, 2) rad/s, mode (N,) int8, timer (N,), patience (N,))``.
@@ -322,73 +254,21 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
     new_patience = np.empty(n)
     for i in range(n):
         front_seen = False
-        for c in front_cols:
-            if ir[i, c] < ir_range:
+        for c in sp.front_cols:
+            if ir[i, c] < sp.ir_range:
                 front_seen = True
         right_dist = np.inf
-        for c in right_cols:
+        for c in sp.right_cols:
             if ir[i, c] < right_dist:
                 right_dist = ir[i, c]
-        right_seen = right_dist < ir_range
-        # the search state machine
-        req = requests[i]
-        md = np.int64(mode[i])
-        tm = timer[i] + dt
-        if alpha and req:
-            md = WAIT
-            tm = 0.0
-        wait_over = md == WAIT and tm >= wait_time
-        if wait_over:
-            md = FOLLOW
-        start_follow = md == HOME and front_seen
-        if start_follow:
-            md = FOLLOW
-        if md == FOLLOW and (front_seen or right_seen or start_follow or wait_over):
-            tm = 0.0
-        if md == FOLLOW and tm >= lost_time:
-            md = HOME
-        pt = patience[i] + dt if (md == FOLLOW and not req) else 0.0
-        if follow_timeout > 0.0 and md == FOLLOW and pt >= follow_timeout:
-            md = LEAVE
-            tm = 0.0
-            pt = 0.0
-        if md == LEAVE and tm >= leave_time:
-            md = HOME
+        right_seen = right_dist < sp.ir_range
         dr = driven[i]
-        if dr:
-            md = HOME
-            tm = 0.0
-            pt = 0.0
+        md, tm, pt = search_step(np.int64(mode[i]), timer[i], patience[i], requests[i],
+                                 front_seen, right_seen, dr, sp)
         new_mode[i] = md
         new_timer[i] = tm
         new_patience[i] = pt
-        # the spring command (reverse allowed) or the HOME command (forwards)
-        if dr or md == HOME or md == LEAVE:
-            sp = speeds[i]
-            db = deadband
-            if dr and has_undamped and undamped[i]:
-                db = 0.0
-            if sp >= db:
-                v = -sp * along[i] if back[i] else sp * along[i]
-                w = turn_gain * err[i]
-            else:
-                v, w = 0.0, 0.0
-            if not dr:
-                w = _clip(w, -turn, turn)
-        elif md == FOLLOW:
-            if front_seen:
-                v, w = 0.0, turn
-            elif right_seen:
-                v = search_speed
-                w = _clip(follow_gain * (follow_distance - right_dist), -turn, turn)
-            else:
-                v, w = 0.5 * search_speed, -0.5 * turn
-        else:
-            v, w = 0.0, 0.0
-        left = (v - w * half_axle) / wheel_radius
-        right = (v + w * half_axle) / wheel_radius
-        peak = max(abs(left), abs(right))
-        scale = max_wheel_speed / peak if peak > max_wheel_speed else 1.0
-        wheels[i, 0] = left * scale
-        wheels[i, 1] = right * scale
+        v, w = unicycle(md, dr, has_undamped and undamped[i], err[i], back[i], along[i],
+                        speeds[i], front_seen, right_seen, right_dist, sp)
+        wheels[i, 0], wheels[i, 1] = wheel_speeds(v, w, sp)
     return wheels, new_mode, new_timer, new_patience

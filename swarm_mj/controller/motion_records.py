@@ -10,13 +10,64 @@ told and what it sees.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from swarm_mj import fpmath
 from swarm_mj.controller.drive import DriveParams
 
 HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
 MODE_NAMES = ("home", "follow", "wait", "leave")
+
+
+class SpringParams(NamedTuple):
+    """What ``motion_kernels.commands`` needs of :class:`MotionParams`
+    (built once per controller, :meth:`MotionParams.kernel_records`): lengths m,
+    stiffnesses per s (force = stiffness x m), speeds m/s."""
+
+    delta: bool  # springs = "delta": free robots feel the repulsion spring
+    ignores_free: bool  # structure_ignores_free
+    repulsion_only: bool  # structure_repulsion_only
+    k_att: float
+    L_att: float
+    k_rep: float
+    L_rep: float
+    cutoff: float
+    cutoff_band: float
+    gain: float
+    speed_max: float
+    call_drift: float
+    call_guidance: bool
+    beta: bool  # search = "beta": a flagged free robot is under its springs
+    search_speed: float
+    contact_stop: float
+    contact_stop_drift: bool
+    dirs: np.ndarray  # (8, 2) the IR sensors' directions, robot frame (for contact_stop)
+
+
+class SearchParams(NamedTuple):
+    """What ``motion_kernels.wheels_and_search`` needs of ``MotionParams`` (times s, speeds m/s,
+    lengths m, rates rad/s)."""
+
+    alpha: bool  # search = "alpha": a request makes a free robot WAIT
+    dt: float  # the control period
+    wait_time: float
+    lost_time: float
+    follow_timeout: float
+    leave_time: float
+    ir_range: float
+    deadband: float
+    turn_gain: float  # 1/s
+    search_speed: float
+    turn: float  # the search turn rate
+    follow_gain: float  # rad/s per m
+    follow_distance: float
+    half_axle: float
+    wheel_radius: float
+    max_wheel_speed: float
+    front_cols: np.ndarray  # int64 columns of the front sensors
+    right_cols: np.ndarray  # int64 columns of the right-side sensors
 
 
 @dataclass(frozen=True)
@@ -72,6 +123,29 @@ class MotionParams:
     def search_turn_rate(self) -> float:
         """Yaw rate of a search turn, rad/s: the search speed on the robot's rim."""
         return self.search_speed / self.robot_radius
+
+    def kernel_records(self) -> tuple[SpringParams, SearchParams]:
+        """``(SpringParams, SearchParams)``: these parameters as the records the motion
+        kernels take (:mod:`swarm_mj.controller.motion_kernels`)."""
+        a = np.asarray(self.ir_angles, dtype=float)
+        dirs = np.ascontiguousarray(np.stack([fpmath.cos(a), fpmath.sin(a)], axis=1))
+        springs = SpringParams(
+            self.springs == "delta", bool(self.structure_ignores_free),
+            bool(self.structure_repulsion_only), float(self.k_att), float(self.L_att),
+            float(self.k_rep), float(self.L_rep), float(self.cutoff), float(self.cutoff_band),
+            float(self.gain), float(self.speed_max), float(self.call_drift),
+            bool(self.call_guidance), self.search == "beta", float(self.search_speed),
+            float(self.contact_stop), bool(self.contact_stop_drift), dirs)
+        d = self.drive
+        search = SearchParams(
+            self.search == "alpha", float(self.control_period), float(self.wait_time),
+            float(self.lost_time), float(self.follow_timeout), float(self.leave_time),
+            float(self.ir_range), float(d.deadband), float(d.turn_gain),
+            float(self.search_speed), float(self.search_turn_rate), float(self.follow_gain),
+            float(self.follow_distance), 0.5 * float(d.axle_track), float(d.wheel_radius),
+            float(d.max_wheel_speed), np.flatnonzero(self.front).astype(np.int64),
+            np.flatnonzero(self.right).astype(np.int64))
+        return springs, search
 
 
 @dataclass
