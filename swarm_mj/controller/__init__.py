@@ -5,9 +5,9 @@ simulator (:mod:`swarm_mj.sim`) runs both each tick. The controller interface (w
 robot knows and may do) is :mod:`.interface`.
 
 The motion controller is :mod:`.flock` (all robots at once; its kernels, the springs,
-search and wheel commands, in :mod:`.motion_kernels`), with :mod:`.motion_records`
-(parameters, sensing, search modes) and :mod:`.springs` (connections in the robots'
-frames). Submodules import each other, never this package.
+search and wheel commands, in :mod:`.motion_kernels` and :mod:`.search_kernels`), with
+:mod:`.motion_records` (parameters, sensing, search modes) and :mod:`.springs`
+(connections in the robots' frames). Submodules import each other, never this package.
 """
 
 from swarm_mj.controller.drive import DriveParams

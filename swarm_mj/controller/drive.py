@@ -6,7 +6,7 @@ vector at ``turn_gain * heading_error`` rad/s, and moves along its heading at th
 vector's projection onto it. Wheel speeds are saturated together (their ratio, and so
 the path's curvature, is kept). Commands slower than ``deadband`` stop the robot, so
 that a flock at spring equilibrium comes to rest. The conversion is
-:func:`swarm_mj.controller.motion_kernels.wheels_and_search`'s; this module holds the
+:func:`swarm_mj.controller.search_kernels.wheels_and_search`'s; this module holds the
 drive's parameters.
 """
 

@@ -6,7 +6,8 @@ structure and linked to it, its IR ranges, whether a link request reached it, wh
 connected-component flag reached it, and the direction of the flock's centre.
 :meth:`FlockController.step` computes it for all robots at once from the bulk arrays the
 simulator already has (one Delaunay graph, one ray cast), by the compiled kernels of
-:mod:`swarm_mj.controller.motion_kernels`, each robot from its own slice;
+:mod:`swarm_mj.controller.motion_kernels` and :mod:`swarm_mj.controller.search_kernels`,
+each robot from its own slice;
 ``tests/controller/test_locality.py`` checks that a robot's wheels depend on its slice only.
 
 Springs (MODEL.md section 5), between robot i and a connection j at distance d, with
@@ -43,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 import swarm_mj.controller.motion_kernels as mk
+import swarm_mj.controller.search_kernels as sk
 from swarm_mj import fpmath
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.motion_records import (
@@ -60,7 +62,7 @@ from swarm_mj.controller.springs import directed_edges, to_robot_frame
 @dataclass
 class FlockController:
     """The motion controllers of all N robots, run together by the kernels of
-    :mod:`swarm_mj.controller.motion_kernels`.
+    :mod:`swarm_mj.controller.motion_kernels` and :mod:`swarm_mj.controller.search_kernels`.
 
     Holds each robot's search state: ``mode`` (N,) int8, ``timer`` (N,) s and
     ``patience`` (N,) s (time followed since the last request).
@@ -104,9 +106,9 @@ class FlockController:
             _NO_ROWS if bend is None else bend, bend is not None, drift, s.drift is not None,
             travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float), ir,
             springs)
-        err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
+        err, back = sk.heading_errors(fpmath.arctan2(ys, xs), driven)
         along = fpmath.cos(err)
-        wheels, self.mode, self.timer, self.patience = mk.wheels_and_search(
+        wheels, self.mode, self.timer, self.patience = sk.wheels_and_search(
             driven, err, back, along, speeds, ir, _bools(s.requests),
             np.ascontiguousarray(self.mode, dtype=np.int8),
             np.ascontiguousarray(self.timer, dtype=float),

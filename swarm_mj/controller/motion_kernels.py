@@ -1,35 +1,33 @@
-"""The motion controller's kernels (:meth:`FlockController.step
-<swarm_mj.controller.flock.FlockController>`): springs, drifts, search and wheel speeds
-of every robot, compiled (numba, ``cache=True``, no ``fastmath``). The behaviour is
-described in :mod:`swarm_mj.controller.flock`.
+"""The motion controller's first stage, compiled (numba, ``cache=True``, no ``fastmath``):
+springs, drifts, contact stop and the velocity command of every robot (:func:`commands`;
+the second stage, search and wheel speeds: :mod:`swarm_mj.controller.search_kernels`). The
+behaviour is described in :mod:`swarm_mj.controller.flock`; :meth:`FlockController.step
+<swarm_mj.controller.flock.FlockController>` runs both stages.
 
 One loop over the directed connections sums the springs per robot in (owner, neighbour)
-order from 0.0; loops over the robots do the rest, each robot from its own row and its
-connections' rows only. The transcendental functions (``atan2``, ``cos``, ``sin``) run
-between the kernels, through :mod:`swarm_mj.fpmath` (the C library's values on every
-CPU); ``np.hypot`` is the C library's ``hypot``.
-
-Kernels (N robots, E connections, D = 2E directed rows):
+order from 0.0 (:func:`spring_term` of each); a loop over the robots does the rest, each
+robot from its own row and its connections' rows only. The transcendental functions
+(``atan2``, ``cos``, ``sin``) run between the kernels, through :mod:`swarm_mj.fpmath` (the
+C library's values on every CPU); ``np.hypot`` is the C library's ``hypot``.
 
 - :func:`sorted_distinct`: whether the connections are sorted distinct rows ``i < j``:
   then the rows ``(j, i)``, ``(i, j)`` of each connection in turn visit every robot's
   neighbours in increasing order, the order of
   :func:`~swarm_mj.controller.springs.directed_edges`;
-- :func:`commands`: spring forces, call drift and guidance, contact stop, and the velocity
-  command of every robot: the capped spring velocity of a spring-driven robot, else its
-  HOME velocity;
-- :func:`heading_errors`: the heading errors of the drive (:mod:`swarm_mj.controller.drive`)
-  from the commands' angles;
-- :func:`wheels_and_search`: the search state machine, the unicycle commands and the wheel
-  speeds.
+- :func:`spring_term` (one connection) and :func:`without_contacts` (one command): plain
+  scalar functions whose ``.py_func`` is the same code run by Python, readable and
+  steppable (the tests call them on cases worked by hand).
 
-Per robot or per connection, the kernels call the scalar functions of
-:mod:`swarm_mj.controller.robot_kernels` (the spring term, the contact stop, the search
-state machine, the unicycle command, the wheel speeds), whose ``.py_func`` is the readable
-reference. The parameters travel as records,
-:class:`~swarm_mj.controller.motion_records.SpringParams` and
-:class:`~swarm_mj.controller.motion_records.SearchParams`, built once per controller
-(``MotionParams.kernel_records``).
+``motion.contact_stop`` (:func:`without_contacts`): a robot squeezed against a wall or
+another robot keeps commanding a push into the contact and rocks in place, so large flocks
+never come to rest (docs/settling.md). With ``contact_stop`` > 0 the IR readings below it
+are contacts, and the spring command loses what pushes into them, as a bumper would make
+it.
+
+The parameters travel as a record, :class:`~swarm_mj.controller.motion_records.SpringParams`,
+built once per controller (``MotionParams.kernel_records``). A kernel calls only functions
+of its own file: numba's cache (``cache=True``) does not see a change in a function of
+another file that a cached kernel compiled in.
 """
 
 from __future__ import annotations
@@ -37,13 +35,39 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from swarm_mj.controller.robot_kernels import (
-    search_step,
-    spring_term,
-    unicycle,
-    wheel_speeds,
-    without_contacts,
-)
+
+@numba.njit(cache=True)
+def _feasible(vx, vy, hit, dirs):
+    """Whether the command (vx, vy) pushes into no contact (``hit`` (8,) bool, the sensor
+    directions ``dirs`` (8, 2)), to rounding (components up to 1e-12 m/s allowed)."""
+    for k in range(dirs.shape[0]):
+        if hit[k] and vx * dirs[k, 0] + vy * dirs[k, 1] > 1e-12:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def without_contacts(vx, vy, ir, dirs, contact_stop):
+    """A spring command (vx, vy), robot frame, m/s, less what pushes into what the robot
+    touches (``motion.contact_stop``; module docs): the IR
+    sensors whose reading (``ir`` (8,), m) is below ``contact_stop`` (m) are contacts,
+    ``dirs`` (8, 2) their directions; the command becomes the nearest one with no positive
+    component along any contact's direction: the command itself, its projection onto one
+    contact's edge (the nearest such that pushes into no other), or zero."""
+    hit = np.empty(dirs.shape[0], dtype=np.bool_)
+    for k in range(dirs.shape[0]):
+        hit[k] = ir[k] < contact_stop
+    if _feasible(vx, vy, hit, dirs):
+        bx, by, gap = vx, vy, 0.0
+    else:
+        bx, by, gap = 0.0, 0.0, np.hypot(vx, vy)
+    for k in range(dirs.shape[0]):
+        comp = vx * dirs[k, 0] + vy * dirs[k, 1]
+        fx = vx - comp * dirs[k, 0]
+        fy = vy - comp * dirs[k, 1]
+        if hit[k] and comp > 0.0 and comp < gap and _feasible(fx, fy, hit, dirs):
+            bx, by, gap = fx, fy, comp
+    return bx, by
 
 
 @numba.njit(cache=True)
@@ -68,6 +92,43 @@ def _rel(poses, cos, sin, i, j):
     dy = poses[j, 1] - poses[i, 1]
     c, s = cos[i], sin[i]
     return c * dx + s * dy, -s * dx + c * dy
+
+
+@numba.njit(cache=True)
+def spring_term(rx, ry, self_in, nbr_in, linked, cp):
+    """The spring force (fx, fy) on a robot from one connection at (rx, ry) in its frame
+    (m): ``k (d - L) u``, u the unit vector towards the connection, d its distance.
+
+    Linked and both in the structure (``self_in``, ``nbr_in``, ``linked``): ``k_att,
+    L_att``; both in, not linked: ``k_rep, L_rep``; otherwise none, or with ``delta``
+    ``k_rep, L_rep``. ``ignores_free``: a robot in the structure feels no free robot.
+    ``repulsion_only``: an unlinked structure pair only pushes (nothing beyond
+    ``L_rep``). ``cutoff_band > 0``: a spring that is not a link fades as
+    ``clip((cutoff - d) / cutoff_band, 0, 1)``, to zero at the cutoff. ``cp``: a
+    :class:`~swarm_mj.controller.motion_records.SpringParams`."""
+    d = np.hypot(rx, ry)
+    both = self_in and nbr_in
+    att = both and linked
+    free_spring = (not both) and cp.delta
+    if cp.ignores_free:
+        free_spring = free_spring and not self_in
+    rep = (both and not linked) or free_spring
+    if cp.repulsion_only:
+        rep = rep and not (both and not linked and d > cp.L_rep)
+    k = cp.k_att if att else (cp.k_rep if rep else 0.0)
+    length = cp.L_att if att else cp.L_rep
+    if cp.cutoff_band > 0.0 and not att:
+        fade = (cp.cutoff - d) / cp.cutoff_band  # clipped to [0, 1] (NaN stays NaN)
+        if fade < 0.0:
+            fade = 0.0
+        if fade > 1.0:
+            fade = 1.0
+        k = k * fade
+    if d > 0.0:
+        mag = k * (d - length) / d
+    else:
+        mag = 0.0
+    return rx * mag, ry * mag
 
 
 @numba.njit(cache=True)
@@ -209,66 +270,3 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         xs[i], ys[i] = vx, vy
         speeds[i] = speed
     return force, world_force, driven, xs, ys, speeds
-
-
-@numba.njit(cache=True)
-def heading_errors(angle, reverse):
-    """The drive's heading errors (M,) rad and ``backwards`` (M,) bool from the command
-    angles (M,) (``fpmath.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command behind
-    the robot is followed backwards (the error to the reversed heading)."""
-    m = angle.shape[0]
-    err = np.empty(m)
-    back = np.zeros(m, dtype=np.bool_)
-    half_pi = 0.5 * np.pi
-    for i in range(m):
-        a = angle[i]
-        if reverse[i] and abs(a) > half_pi:
-            back[i] = True
-            err[i] = a - np.copysign(np.pi, a)
-        else:
-            err[i] = a
-    return err, back
-
-
-@numba.njit(cache=True)
-def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, timer, patience,
-                      undamped, has_undamped, sp):
-    """The search state machine (:func:`search_step`), the unicycle commands
-    (:func:`unicycle`) and the wheel speeds (:func:`wheel_speeds`) of N robots.
-
-    Args:
-        driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:
-            (N,), of the spring command of a driven robot, else of its HOME command
-            (:func:`commands`, :func:`heading_errors`).
-        ir: (N, 8) m; requests: (N,) bool; mode (N,) int8, timer, patience (N,) s.
-        undamped: (N,) bool (used with ``has_undamped``).
-        sp: the :class:`~swarm_mj.controller.motion_records.SearchParams`.
-
-    Returns:
-        ``(wheels (N, 2) rad/s, mode (N,) int8, timer (N,), patience (N,))``.
-    """
-    n = driven.shape[0]
-    wheels = np.empty((n, 2))
-    new_mode = np.empty(n, dtype=np.int8)
-    new_timer = np.empty(n)
-    new_patience = np.empty(n)
-    for i in range(n):
-        front_seen = False
-        for c in sp.front_cols:
-            if ir[i, c] < sp.ir_range:
-                front_seen = True
-        right_dist = np.inf
-        for c in sp.right_cols:
-            if ir[i, c] < right_dist:
-                right_dist = ir[i, c]
-        right_seen = right_dist < sp.ir_range
-        dr = driven[i]
-        md, tm, pt = search_step(np.int64(mode[i]), timer[i], patience[i], requests[i],
-                                 front_seen, right_seen, dr, sp)
-        new_mode[i] = md
-        new_timer[i] = tm
-        new_patience[i] = pt
-        v, w = unicycle(md, dr, has_undamped and undamped[i], err[i], back[i], along[i],
-                        speeds[i], front_seen, right_seen, right_dist, sp)
-        wheels[i, 0], wheels[i, 1] = wheel_speeds(v, w, sp)
-    return wheels, new_mode, new_timer, new_patience

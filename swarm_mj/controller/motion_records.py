@@ -47,7 +47,7 @@ class SpringParams(NamedTuple):
 
 
 class SearchParams(NamedTuple):
-    """What ``motion_kernels.wheels_and_search`` needs of ``MotionParams`` (times s, speeds m/s,
+    """What ``search_kernels.wheels_and_search`` needs of ``MotionParams`` (times s, speeds m/s,
     lengths m, rates rad/s)."""
 
     alpha: bool  # search = "alpha": a request makes a free robot WAIT
@@ -126,7 +126,8 @@ class MotionParams:
 
     def kernel_records(self) -> tuple[SpringParams, SearchParams]:
         """``(SpringParams, SearchParams)``: these parameters as the records the motion
-        kernels take (:mod:`swarm_mj.controller.motion_kernels`)."""
+        kernels take (:mod:`swarm_mj.controller.motion_kernels`,
+        :mod:`swarm_mj.controller.search_kernels`)."""
         a = np.asarray(self.ir_angles, dtype=float)
         dirs = np.ascontiguousarray(np.stack([fpmath.cos(a), fpmath.sin(a)], axis=1))
         springs = SpringParams(

@@ -2,7 +2,7 @@
 (:mod:`swarm_mj.controller.flock`): every connection seen from both ends
 (:func:`directed_edges`) and world vectors in the robots' own frames
 (:func:`to_robot_frame`). The spring terms themselves are
-:func:`swarm_mj.controller.motion_kernels.commands`'.
+:func:`swarm_mj.controller.motion_kernels.spring_term`.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from swarm_mj.controller import FlockController
-from swarm_mj.controller import robot_kernels as rk
+from swarm_mj.controller import motion_kernels as mk
 from tests.controller.test_flock import ANGLES, params, sensing
 
 DIRS = np.stack([np.cos(ANGLES), np.sin(ANGLES)], axis=1)
@@ -13,7 +13,7 @@ DIRS = np.stack([np.cos(ANGLES), np.sin(ANGLES)], axis=1)
 def without_contacts(vel, ir, p):
     """The contact stop of each command (M, 2) with its IR row (M, 8), by the kernel's
     ``py_func`` (the compiled function is the flock's, tested through FlockController)."""
-    return np.array([rk.without_contacts.py_func(v[0], v[1], r, DIRS, p.contact_stop)
+    return np.array([mk.without_contacts.py_func(v[0], v[1], r, DIRS, p.contact_stop)
                      for v, r in zip(vel, ir, strict=True)])
 
 

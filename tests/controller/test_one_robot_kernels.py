@@ -1,18 +1,20 @@
-"""One robot's kernels (controller/robot_kernels.py) through their ``.py_func``, the readable
-form of the functions the flock's kernels call, on cases worked by hand: the spring term,
-the search state machine, the unicycle command and the wheel speeds."""
+"""One robot's kernels through their ``.py_func``, the readable form of the functions the
+flock's kernels call (controller/motion_kernels.py, search_kernels.py), on cases worked by
+hand: the spring term, the search state machine, the unicycle command and the wheel
+speeds."""
 
 import numpy as np
 import pytest
 
 from swarm_mj.controller import FOLLOW, HOME, LEAVE, WAIT
-from swarm_mj.controller import robot_kernels as rk
+from swarm_mj.controller import motion_kernels as mk
+from swarm_mj.controller import search_kernels as sk
 from tests.controller.test_flock import params
 
-spring_term = rk.spring_term.py_func
-search_step = rk.search_step.py_func
-unicycle = rk.unicycle.py_func
-wheel_speeds = rk.wheel_speeds.py_func
+spring_term = mk.spring_term.py_func
+search_step = sk.search_step.py_func
+unicycle = sk.unicycle.py_func
+wheel_speeds = sk.wheel_speeds.py_func
 
 
 def test_spring_term_by_hand():
