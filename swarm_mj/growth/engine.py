@@ -70,8 +70,6 @@ class Growth(GrowthChecks, AgentHandlers):
         n_agents: N >= 1.
         medium: the radio :class:`Medium` (loss, latency, duplication).
         seed_agent: the index of the seed.
-        vectorised: apply the genome to all agents with numpy (default) or agent by agent
-            with the reference evaluator (same result; slower).
         retry: steps between retransmissions; default ``2 * (max latency + 1) + 1``.
         timeout: steps a recruiter waits for a reply before aborting; default ``3 * retry``.
         refuse_memory: steps a recruiter skips a neighbour that refused it; default ``retry``.
@@ -94,7 +92,7 @@ class Growth(GrowthChecks, AgentHandlers):
     """
 
     def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
-                 vectorised: bool = True, retry: int | None = None,
+                 retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
                  repair_timeout: int = 0, recruit_order: str = "id",
                  recruit_no_cross: bool = False):
@@ -113,7 +111,6 @@ class Growth(GrowthChecks, AgentHandlers):
         self.n = n
         self.medium = medium
         self.seed_agent = int(seed_agent)
-        self.vectorised = vectorised
         self.memo_genome = True  # see _apply_genome
         self._genome_memo: tuple | None = None
         p = genome.n_ports
@@ -276,11 +273,7 @@ class Growth(GrowthChecks, AgentHandlers):
                         self.repair.on_message(self, i, m.kind, m.src, m.port, now)
 
         # (a) genome -> ports
-        if self.vectorised:
-            self._apply_genome()
-        else:
-            for i in range(self.n):
-                self.genome.apply_agent(self.grad[i], self.in_state[i], self.out_state[i])
+        self._apply_genome()
 
         # (b) link protocol, for the agents that have something to do
         members = np.flatnonzero(self._in_struct & ~self.silent)  # (few) rows to look at

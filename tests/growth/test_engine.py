@@ -21,8 +21,8 @@ SETTINGS = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
-def grow(genome, n, graph, medium, max_steps=4000, check_every_step=False, vectorised=True):
-    gr = Growth(genome, n, medium, vectorised=vectorised)
+def grow(genome, n, graph, medium, max_steps=4000, check_every_step=False):
+    gr = Growth(genome, n, medium)
     target = target_structure(genome)
     for _ in range(max_steps):
         gr.step(graph)
@@ -105,23 +105,6 @@ def test_lossy_complete_graph_still_matches(name, params):
     gr = grow(genome, n, complete_graph(n), medium, max_steps=20000, check_every_step=True)
     assert classify(genome, gr.links(), gr.grad) == "match"
     assert gr.messages_dropped > 0 and gr.messages_sent > gr.messages_dropped
-
-
-def test_per_agent_and_vectorised_genome_give_identical_runs():
-    genome = load_genome("creature", {"xN": 7, "yN": 3})
-    rng = np.random.default_rng(11)
-    pts = rng.uniform(0, 6, size=(40, 2))
-    graph = pruned_delaunay(pts, 1.5)
-    runs = []
-    for vec in (True, False):
-        medium = Medium(np.random.default_rng(5), loss=0.2, latency=(0, 1), duplicate=0.1)
-        gr = Growth(genome, 40, medium, vectorised=vec)
-        states = []
-        for _ in range(120):
-            gr.step(graph)
-            states.append(gr.state_bytes())
-        runs.append(states)
-    assert runs[0] == runs[1]
 
 
 @pytest.mark.parametrize(("name", "repair"), [("creature", 0), ("chain", 6)])
