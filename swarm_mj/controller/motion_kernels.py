@@ -85,7 +85,7 @@ def sorted_distinct(edges, n):
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _rel(poses, cos, sin, i, j):
     """Robot ``j``'s position in robot ``i``'s frame (``cos``, ``sin`` (N,) of the yaws)."""
     dx = poses[j, 0] - poses[i, 0]
@@ -94,7 +94,7 @@ def _rel(poses, cos, sin, i, j):
     return c * dx + s * dy, -s * dx + c * dy
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def spring_term(rx, ry, self_in, nbr_in, linked, cp):
     """The spring force (fx, fy) on a robot from one connection at (rx, ry) in its frame
     (m): ``k (d - L) u``, u the unit vector towards the connection, d its distance.

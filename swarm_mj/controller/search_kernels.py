@@ -19,7 +19,7 @@ import numpy as np
 from swarm_mj.controller.motion_records import FOLLOW, HOME, LEAVE, WAIT
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _clip(x, lo, hi):
     """``x`` clipped to ``[lo, hi]`` (NaN stays NaN)."""
     if x < lo:
@@ -29,7 +29,7 @@ def _clip(x, lo, hi):
     return x
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def search_step(md, tm, pt, req, front_seen, right_seen, driven, sp):
     """One robot's search state machine: ``(mode, timer, patience)`` this tick from last
     tick's ``md`` (HOME, FOLLOW, WAIT, LEAVE), ``tm`` and ``pt`` (s), whether a link
@@ -69,7 +69,7 @@ def search_step(md, tm, pt, req, front_seen, right_seen, driven, sp):
     return md, tm, pt
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def unicycle(md, driven, undamped, err, back, along, speed, front_seen, right_seen,
              right_dist, sp):
     """One robot's forward speed (m/s) and yaw rate (rad/s) in mode ``md``.
@@ -102,7 +102,7 @@ def unicycle(md, driven, undamped, err, back, along, speed, front_seen, right_se
     return v, w
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def wheel_speeds(v, w, sp):
     """Forward speed ``v`` (m/s) and yaw rate ``w`` (rad/s) to the wheel speeds (left,
     right), rad/s, scaled down together to ``max_wheel_speed`` (the ratio kept)."""
@@ -154,16 +154,17 @@ def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, time
     new_mode = np.empty(n, dtype=np.int8)
     new_timer = np.empty(n)
     new_patience = np.empty(n)
+    front_cols, right_cols, ir_range = sp.front_cols, sp.right_cols, sp.ir_range
     for i in range(n):
         front_seen = False
-        for c in sp.front_cols:
-            if ir[i, c] < sp.ir_range:
+        for c in front_cols:
+            if ir[i, c] < ir_range:
                 front_seen = True
         right_dist = np.inf
-        for c in sp.right_cols:
+        for c in right_cols:
             if ir[i, c] < right_dist:
                 right_dist = ir[i, c]
-        right_seen = right_dist < sp.ir_range
+        right_seen = right_dist < ir_range
         dr = driven[i]
         md, tm, pt = search_step(np.int64(mode[i]), timer[i], patience[i], requests[i],
                                  front_seen, right_seen, dr, sp)
