@@ -1,21 +1,14 @@
 """The motion part (step d) of every robot's controller: springs and search.
 
-Each robot decides from its local view only
-(:class:`~swarm_mj.controller.one_robot.RobotView`): the positions of its connections
-relative to itself, whether each is in the structure and linked to it, its IR ranges,
-whether a link request reached it, whether the connected-component flag reached it, and
-the direction of the flock's centre. Two paths compute the same thing:
-
-- :func:`~swarm_mj.controller.one_robot.robot_step`, the reference: one robot, from its
-  own :class:`~swarm_mj.controller.one_robot.RobotView`;
-- :meth:`FlockController.step`, the fast path: all robots at once from the bulk
-  arrays the simulator already has (one Delaunay graph, one ray cast), handing each
-  robot exactly its slice. ``tests/controller`` checks both agree.
-
-This module holds the fast path; both paths share the records
-(:mod:`swarm_mj.controller.motion_records`), the per-connection spring terms
-(:mod:`swarm_mj.controller.springs`) and the search and wheel commands
-(:mod:`swarm_mj.controller.behaviour`).
+Each robot decides from its local view only (what :mod:`swarm_mj.controller.interface`
+lists): the positions of its connections relative to itself, whether each is in the
+structure and linked to it, its IR ranges, whether a link request reached it, whether the
+connected-component flag reached it, and the direction of the flock's centre.
+:meth:`FlockController.step` computes it for all robots at once from the bulk arrays the
+simulator already has (one Delaunay graph, one ray cast), by the compiled kernels of
+:mod:`swarm_mj.controller.motion_kernels` and :mod:`swarm_mj.controller.search_kernels`,
+each robot from its own slice;
+``tests/controller/test_locality.py`` checks that a robot's wheels depend on its slice only.
 
 Springs (MODEL.md section 5), between robot i and a connection j at distance d, with
 unit vector u from i to j: force ``k (d - L) u``. Linked and both in the structure:
@@ -51,8 +44,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 import swarm_mj.controller.motion_kernels as mk
+import swarm_mj.controller.search_kernels as sk
 from swarm_mj import fpmath
-from swarm_mj.controller.behaviour import behaviour
 from swarm_mj.controller.bending import bend_rows, bend_terms
 from swarm_mj.controller.motion_records import (
     FOLLOW,
@@ -63,54 +56,34 @@ from swarm_mj.controller.motion_records import (
     MotionParams,
     Sensing,
 )
-from swarm_mj.controller.springs import (
-    directed_edges,
-    drift_towards,
-    spring_driven,
-    spring_terms,
-    to_robot_frame,
-)
-
-
-def _rotate_into(vec: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """:func:`to_robot_frame` with the headings' cosines and sines (M,) given."""
-    return np.stack([cos * vec[:, 0] + sin * vec[:, 1], -sin * vec[:, 0] + cos * vec[:, 1]],
-                    axis=-1)
+from swarm_mj.controller.springs import directed_edges, to_robot_frame
 
 
 @dataclass
 class FlockController:
-    """The motion controllers of all N robots, run together (the fast path).
+    """The motion controllers of all N robots, run together by the kernels of
+    :mod:`swarm_mj.controller.motion_kernels` and :mod:`swarm_mj.controller.search_kernels`.
 
-    Holds each robot's search state: ``mode`` (N,) int8 and ``timer`` (N,) s. With
-    ``compiled`` (the default), :meth:`step` runs the kernels of
-    :mod:`swarm_mj.controller.motion_kernels` (all options but ``contact_stop``), which
-    give exactly what the numpy path (:meth:`step_numpy`) gives.
+    Holds each robot's search state: ``mode`` (N,) int8, ``timer`` (N,) s and
+    ``patience`` (N,) s (time followed since the last request).
     """
 
     params: MotionParams
     n: int
-    compiled: bool = True  # the kernels of motion_kernels.py (False: the numpy path)
     mode: np.ndarray = field(init=False)
     timer: np.ndarray = field(init=False)
     patience: np.ndarray = field(init=False)
-    _columns: tuple = field(init=False, repr=False)
+    _records: tuple = field(init=False, repr=False)
 
     def __post_init__(self):
         self.mode = np.full(self.n, HOME, dtype=np.int8)
         self.timer = np.zeros(self.n)
         self.patience = np.zeros(self.n)
-        self._columns = _sensor_columns(self.params)
+        self._records = self.params.kernel_records()
 
     def step(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``."""
-        if self.compiled and self.params.contact_stop <= 0.0:
-            return self.step_compiled(s)
-        return self.step_numpy(s)
-
-    def step_compiled(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`step` by the compiled kernels (``contact_stop`` off): the same results
-        as :meth:`step_numpy`, bit for bit."""
+        """One tick for every robot: ``(wheels (N, 2) rad/s, forces (N, 2) world frame)``
+        (the forces: each robot's summed spring and bend force, for the observers)."""
         p, n = self.params, self.n
         edges = np.ascontiguousarray(s.edges, dtype=np.int64).reshape(-1, 2)
         if mk.sorted_distinct(edges, n):  # each connection gives its two rows in turn
@@ -125,93 +98,24 @@ class FlockController:
         calls = _NO_INTS if s.calls is None else np.ascontiguousarray(s.calls, dtype=np.int64)
         drift = _NO_ROWS if s.drift is None else np.ascontiguousarray(s.drift, dtype=float)
         travel = _NO_ROWS if s.travel is None else np.ascontiguousarray(s.travel, dtype=float)
+        ir = np.ascontiguousarray(s.ir, dtype=float)
+        springs, search = self._records
         force, world_force, driven, xs, ys, speeds = mk.commands(
             poses, cos, sin, pairs, eidx, both_ways, _bools(s.linked), _bools(s.in_structure),
             _bools(s.flags), calls, s.calls is not None,
             _NO_ROWS if bend is None else bend, bend is not None, drift, s.drift is not None,
-            travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float),
-            p.springs == "delta", p.structure_ignores_free, p.structure_repulsion_only,
-            p.k_att, p.L_att, p.k_rep, p.L_rep, p.cutoff, p.cutoff_band, p.gain, p.speed_max,
-            p.call_drift, p.call_guidance, p.search == "beta", p.search_speed)
-        err, back = mk.heading_errors(fpmath.arctan2(ys, xs), driven)
+            travel, s.travel is not None, np.ascontiguousarray(s.centre, dtype=float), ir,
+            springs)
+        err, back = sk.heading_errors(fpmath.arctan2(ys, xs), driven)
         along = fpmath.cos(err)
-        front, right = self._columns
-        wheels, self.mode, self.timer, self.patience = mk.wheels_and_search(
-            driven, err, back, along, speeds, np.ascontiguousarray(s.ir, dtype=float),
-            _bools(s.requests), np.ascontiguousarray(self.mode, dtype=np.int8),
+        wheels, self.mode, self.timer, self.patience = sk.wheels_and_search(
+            driven, err, back, along, speeds, ir, _bools(s.requests),
+            np.ascontiguousarray(self.mode, dtype=np.int8),
             np.ascontiguousarray(self.timer, dtype=float),
             np.ascontiguousarray(self.patience, dtype=float),
             _NO_BOOLS if s.undamped is None else _bools(s.undamped), s.undamped is not None,
-            front, right, p.search == "alpha", p.control_period, p.wait_time, p.lost_time,
-            p.follow_timeout, p.leave_time, p.ir_range, p.drive.deadband, p.drive.turn_gain,
-            p.search_speed, p.search_turn_rate, p.follow_gain, p.follow_distance,
-            0.5 * p.drive.axle_track, p.drive.wheel_radius, p.drive.max_wheel_speed)
+            search)
         return wheels, world_force
-
-    def step_numpy(self, s: Sensing) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`step` by numpy passes over the robots (the reference of the kernels)."""
-        p, n = self.params, self.n
-        owner, other, eidx = directed_edges(s.edges, n)
-        yaw = s.poses[:, 2]
-        # once per robot: the values to_robot_frame takes
-        cos, sin = fpmath.cos(yaw), fpmath.sin(yaw)
-        rel = _rotate_into(s.poses[other, :2] - s.poses[owner, :2], cos[owner], sin[owner])
-        terms = spring_terms(rel, s.in_structure[owner], s.in_structure[other], s.linked[eidx], p)
-        # summed in (owner, neighbour) order from 0.0, as np.add.at(zeros, owner, terms)
-        force = np.stack([np.bincount(owner, terms[:, 0], minlength=n),
-                          np.bincount(owner, terms[:, 1], minlength=n)], axis=-1)
-        bend = _bend_force(s, n, yaw, p)
-        if bend is not None:
-            force = force + bend
-        centre_dir = _rotate_into(s.centre[None, :] - s.poses[:, :2], cos, sin)
-        driven = spring_driven(s.in_structure, s.flags, p)
-        drift = guide = None
-        if s.calls is not None:
-            who, rows = self._lowest_calls(s, owner, other)
-            if p.call_drift > 0.0:
-                drift = np.zeros((n, 2))
-                use = driven[who]
-                w, r = who[use], rows[use]
-                drift[w] = drift_towards(rel[r], np.hypot(rel[r, 0], rel[r, 1]), p)
-            if p.call_guidance:
-                guide = centre_dir.copy()
-                guide[who] = rel[rows]
-        if s.drift is not None:
-            extra = to_robot_frame(s.drift, yaw)
-            drift = extra if drift is None else drift + extra
-        if s.travel is not None:  # locomotion: travel velocity on top of the springs
-            travel = to_robot_frame(s.travel, yaw)
-            drift = travel if drift is None else drift + travel
-        wheels, self.mode, self.timer, self.patience = behaviour(
-            force, driven, s.ir, s.requests, centre_dir, self.mode, self.timer, p, drift,
-            self.patience, guide, s.undamped)
-        c, si = cos, sin
-        world_force = np.stack([c * force[:, 0] - si * force[:, 1],
-                                si * force[:, 0] + c * force[:, 1]], axis=-1)
-        return wheels, world_force
-
-    def _lowest_calls(self, s: Sensing, owner, other) -> tuple[np.ndarray, np.ndarray]:
-        """Free robots with a connection whose call is lower than their own: ``(robots,
-        rows)``, ``rows`` indexing the directed edges of the first such lowest connection."""
-        if len(owner) == 0:
-            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-        key = s.calls[other]
-        new = np.empty(len(owner), dtype=bool)
-        new[0] = True
-        np.not_equal(owner[1:], owner[:-1], out=new[1:])
-        starts = np.flatnonzero(new)
-        lowest = np.minimum.reduceat(key, starts)
-        lowest_of_row = np.repeat(lowest, np.diff(np.append(starts, len(owner))))
-        rows = np.flatnonzero(key == lowest_of_row)
-        # the first row of each owner among them (owner is sorted): np.unique's return_index
-        ow = owner[rows]
-        first = np.empty(len(rows), dtype=bool)
-        first[:1] = True
-        np.not_equal(ow[1:], ow[:-1], out=first[1:])
-        firsts = rows[first]
-        who = owner[firsts]
-        use = ~s.in_structure[who] & (key[firsts] < s.calls[who])
-        return who[use], firsts[use]
 
 
 _NO_INTS = np.zeros(0, dtype=np.int64)
@@ -222,12 +126,6 @@ _NO_ROWS = np.zeros((0, 2))
 def _bools(a) -> np.ndarray:
     """``a`` as a contiguous bool array (no copy when it is one)."""
     return np.ascontiguousarray(a, dtype=bool)
-
-
-def _sensor_columns(p: MotionParams) -> tuple[np.ndarray, np.ndarray]:
-    """The int64 columns of the front and right sensors (``p.front``, ``p.right``)."""
-    return (np.flatnonzero(p.front).astype(np.int64),
-            np.flatnonzero(p.right).astype(np.int64))
 
 
 def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndarray | None:
@@ -245,10 +143,6 @@ def _bend_force(s: Sensing, n: int, yaw: np.ndarray, p: MotionParams) -> np.ndar
                      np.bincount(who, bt[:, 1], minlength=n)], axis=-1)
 
 
-# the records, spring terms and behaviour live in motion_records.py, springs.py and
-# behaviour.py; importable from here as before
-__all__ = [
-    "FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
-    "MODE_NAMES", "behaviour", "directed_edges", "drift_towards", "spring_driven",
-    "spring_terms", "to_robot_frame",
-]
+# the records live in motion_records.py; importable from here as before
+__all__ = ["FlockController", "MotionParams", "Sensing", "HOME", "FOLLOW", "WAIT", "LEAVE",
+           "MODE_NAMES", "directed_edges", "to_robot_frame"]

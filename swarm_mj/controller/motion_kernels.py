@@ -1,27 +1,33 @@
-"""Compiled kernels of the motion controller's fast path (:meth:`FlockController.step`).
+"""The motion controller's first stage, compiled (numba, ``cache=True``, no ``fastmath``):
+springs, drifts, contact stop and the velocity command of every robot (:func:`commands`;
+the second stage, search and wheel speeds: :mod:`swarm_mj.controller.search_kernels`). The
+behaviour is described in :mod:`swarm_mj.controller.flock`; :meth:`FlockController.step
+<swarm_mj.controller.flock.FlockController>` runs both stages.
 
-They compute exactly (bit for bit) what the numpy path of :mod:`swarm_mj.controller.flock`
-computes: the same arithmetic on the same values in the same order, one loop over the
-directed connections (the springs, summed per robot in (owner, neighbour) order from 0.0,
-as ``np.bincount`` sums them) and loops over the robots instead of ~50 numpy passes. The
-transcendental functions (``atan2``, ``cos``, ``sin``) run between the kernels, through
-:mod:`swarm_mj.fpmath` (the C library's values on every CPU);
-``np.hypot`` is the C library's ``hypot`` in both. numpy's ``maximum``, ``minimum`` and
-``clip`` are reproduced with their NaN and signed-zero rules (:func:`_maximum`,
-:func:`_minimum`, :func:`_clip`).
-
-Kernels (N robots, E connections, D = 2E directed rows):
+One loop over the directed connections sums the springs per robot in (owner, neighbour)
+order from 0.0 (:func:`spring_term` of each); a loop over the robots does the rest, each
+robot from its own row and its connections' rows only. The transcendental functions
+(``atan2``, ``cos``, ``sin``) run between the kernels, through :mod:`swarm_mj.fpmath` (the
+C library's values on every CPU); ``np.hypot`` is the C library's ``hypot``.
 
 - :func:`sorted_distinct`: whether the connections are sorted distinct rows ``i < j``:
   then the rows ``(j, i)``, ``(i, j)`` of each connection in turn visit every robot's
   neighbours in increasing order, the order of
   :func:`~swarm_mj.controller.springs.directed_edges`;
-- :func:`commands`: spring forces, call drift and guidance, and the velocity command of
-  every robot: the capped spring velocity of a spring-driven robot, else its HOME
-  velocity (the numpy path computes both for every robot and selects);
-- :func:`heading_errors`: the heading errors of ``velocity_to_unicycle`` from the angles;
-- :func:`wheels_and_search`: the search state machine, the unicycle commands and the wheel
-  speeds.
+- :func:`spring_term` (one connection) and :func:`without_contacts` (one command): plain
+  scalar functions whose ``.py_func`` is the same code run by Python, readable and
+  steppable (the tests call them on cases worked by hand).
+
+``motion.contact_stop`` (:func:`without_contacts`): a robot squeezed against a wall or
+another robot keeps commanding a push into the contact and rocks in place, so large flocks
+never come to rest (docs/settling.md). With ``contact_stop`` > 0 the IR readings below it
+are contacts, and the spring command loses what pushes into them, as a bumper would make
+it.
+
+The parameters travel as a record, :class:`~swarm_mj.controller.motion_records.SpringParams`,
+built once per controller (``MotionParams.kernel_records``). A kernel calls only functions
+of its own file: numba's cache (``cache=True``) does not see a change in a function of
+another file that a cached kernel compiled in.
 """
 
 from __future__ import annotations
@@ -29,37 +35,39 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-HOME, FOLLOW, WAIT, LEAVE = 0, 1, 2, 3
+
+@numba.njit(cache=True)
+def _feasible(vx, vy, hit, dirs):
+    """Whether the command (vx, vy) pushes into no contact (``hit`` (8,) bool, the sensor
+    directions ``dirs`` (8, 2)), to rounding (components up to 1e-12 m/s allowed)."""
+    for k in range(dirs.shape[0]):
+        if hit[k] and vx * dirs[k, 0] + vy * dirs[k, 1] > 1e-12:
+            return False
+    return True
 
 
 @numba.njit(cache=True)
-def _maximum(a, b):
-    """``np.maximum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a > b else b
-
-
-@numba.njit(cache=True)
-def _minimum(a, b):
-    """``np.minimum(a, b)`` of two floats: NaN if either is; ``b`` when they are equal."""
-    if a != a:
-        return a
-    if b != b:
-        return b
-    return a if a < b else b
-
-
-@numba.njit(cache=True)
-def _clip(x, lo, hi):
-    """``np.clip(x, lo, hi)`` of a float (NaN stays NaN; -0.0 stays -0.0 at lo = 0.0)."""
-    if x < lo:
-        x = lo
-    if x > hi:
-        x = hi
-    return x
+def without_contacts(vx, vy, ir, dirs, contact_stop):
+    """A spring command (vx, vy), robot frame, m/s, less what pushes into what the robot
+    touches (``motion.contact_stop``; module docs): the IR
+    sensors whose reading (``ir`` (8,), m) is below ``contact_stop`` (m) are contacts,
+    ``dirs`` (8, 2) their directions; the command becomes the nearest one with no positive
+    component along any contact's direction: the command itself, its projection onto one
+    contact's edge (the nearest such that pushes into no other), or zero."""
+    hit = np.empty(dirs.shape[0], dtype=np.bool_)
+    for k in range(dirs.shape[0]):
+        hit[k] = ir[k] < contact_stop
+    if _feasible(vx, vy, hit, dirs):
+        bx, by, gap = vx, vy, 0.0
+    else:
+        bx, by, gap = 0.0, 0.0, np.hypot(vx, vy)
+    for k in range(dirs.shape[0]):
+        comp = vx * dirs[k, 0] + vy * dirs[k, 1]
+        fx = vx - comp * dirs[k, 0]
+        fy = vy - comp * dirs[k, 1]
+        if hit[k] and comp > 0.0 and comp < gap and _feasible(fx, fy, hit, dirs):
+            bx, by, gap = fx, fy, comp
+    return bx, by
 
 
 @numba.njit(cache=True)
@@ -77,20 +85,55 @@ def sorted_distinct(edges, n):
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _rel(poses, cos, sin, i, j):
-    """Robot ``j``'s position in robot ``i``'s frame: ``_rotate_into`` of one row."""
+    """Robot ``j``'s position in robot ``i``'s frame (``cos``, ``sin`` (N,) of the yaws)."""
     dx = poses[j, 0] - poses[i, 0]
     dy = poses[j, 1] - poses[i, 1]
     c, s = cos[i], sin[i]
     return c * dx + s * dy, -s * dx + c * dy
 
 
+@numba.njit(cache=True, inline="always")
+def spring_term(rx, ry, self_in, nbr_in, linked, cp):
+    """The spring force (fx, fy) on a robot from one connection at (rx, ry) in its frame
+    (m): ``k (d - L) u``, u the unit vector towards the connection, d its distance.
+
+    Linked and both in the structure (``self_in``, ``nbr_in``, ``linked``): ``k_att,
+    L_att``; both in, not linked: ``k_rep, L_rep``; otherwise none, or with ``delta``
+    ``k_rep, L_rep``. ``ignores_free``: a robot in the structure feels no free robot.
+    ``repulsion_only``: an unlinked structure pair only pushes (nothing beyond
+    ``L_rep``). ``cutoff_band > 0``: a spring that is not a link fades as
+    ``clip((cutoff - d) / cutoff_band, 0, 1)``, to zero at the cutoff. ``cp``: a
+    :class:`~swarm_mj.controller.motion_records.SpringParams`."""
+    d = np.hypot(rx, ry)
+    both = self_in and nbr_in
+    att = both and linked
+    free_spring = (not both) and cp.delta
+    if cp.ignores_free:
+        free_spring = free_spring and not self_in
+    rep = (both and not linked) or free_spring
+    if cp.repulsion_only:
+        rep = rep and not (both and not linked and d > cp.L_rep)
+    k = cp.k_att if att else (cp.k_rep if rep else 0.0)
+    length = cp.L_att if att else cp.L_rep
+    if cp.cutoff_band > 0.0 and not att:
+        fade = (cp.cutoff - d) / cp.cutoff_band  # clipped to [0, 1] (NaN stays NaN)
+        if fade < 0.0:
+            fade = 0.0
+        if fade > 1.0:
+            fade = 1.0
+        k = k * fade
+    if d > 0.0:
+        mag = k * (d - length) / d
+    else:
+        mag = 0.0
+    return rx * mag, ry * mag
+
+
 @numba.njit(cache=True)
 def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, calls, has_calls,
-             bend, has_bend, extra, has_extra, travel, has_travel, centre,
-             delta, ignores_free, repulsion_only, k_att, L_att, k_rep, L_rep, cutoff,
-             cutoff_band, gain, speed_max, call_drift, call_guidance, beta, search_speed):
+             bend, has_bend, extra, has_extra, travel, has_travel, centre, ir, cp):
     """Springs, drifts and the velocity command of every robot.
 
     Args:
@@ -105,8 +148,9 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         bend: (N, 2) summed bend terms, robot frame (used with ``has_bend``).
         extra, travel: (N, 2) world-frame drift and travel velocities, m/s (used with
             ``has_extra``, ``has_travel``).
-        centre: (2,) the flock centre, m. The rest: :class:`MotionParams` fields
-            (``delta``: springs = "delta"; ``beta``: search = "beta").
+        centre: (2,) the flock centre, m.
+        ir: (N, 8) IR ranges, m (used with ``contact_stop > 0``: :func:`without_contacts`).
+        cp: the :class:`~swarm_mj.controller.motion_records.SpringParams`.
 
     Returns:
         ``(force (N, 2) robot frame, world_force (N, 2), driven (N,) bool, xs, ys,
@@ -131,27 +175,10 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         else:
             i, j = pairs[r, 0], pairs[r, 1]
             lk = linked[eidx[r]]
-        si = inside[i]
         rx, ry = _rel(poses, cos, sin, i, j)
-        d = np.hypot(rx, ry)
-        both = si and inside[j]
-        att = both and lk
-        free_spring = (not both) and delta
-        if ignores_free:
-            free_spring = free_spring and not si
-        rep = (both and not lk) or free_spring
-        if repulsion_only:
-            rep = rep and not (both and not lk and d > L_rep)
-        k = k_att if att else (k_rep if rep else 0.0)
-        length = L_att if att else L_rep
-        if cutoff_band > 0.0 and not att:
-            k = k * _clip((cutoff - d) / cutoff_band, 0.0, 1.0)
-        if d > 0.0:
-            mag = k * (d - length) / d
-        else:
-            mag = 0.0
-        force[i, 0] += rx * mag
-        force[i, 1] += ry * mag
+        fx, fy = spring_term(rx, ry, inside[i], inside[j], lk, cp)
+        force[i, 0] += fx
+        force[i, 1] += fy
         if has_calls:
             key = calls[j]
             if not seen[i] or key < best[i]:
@@ -167,6 +194,7 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
     xs = np.empty(n)
     ys = np.empty(n)
     speeds = np.empty(n)
+    call_drift, contact_stop = cp.call_drift, cp.contact_stop
     with_drift = (has_calls and call_drift > 0.0) or has_extra or has_travel
     for i in range(n):
         c, s = cos[i], sin[i]
@@ -177,10 +205,10 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
             force[i, 0], force[i, 1] = fx, fy
         world_force[i, 0] = c * fx - s * fy
         world_force[i, 1] = s * fx + c * fy
-        dr = (inside[i] or flags[i]) if beta else inside[i]
+        dr = (inside[i] or flags[i]) if cp.beta else inside[i]
         driven[i] = dr
         if not dr:  # HOME (and LEAVE): towards the guide, the centre or the lowest call
-            if has_calls and call_guidance and has_low[i]:
+            if has_calls and cp.call_guidance and has_low[i]:
                 gx, gy = _rel(poses, cos, sin, i, best_of[i])
             else:
                 ex = centre[0] - poses[i, 0]
@@ -188,8 +216,8 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 gx = c * ex + s * ey
                 gy = -s * ex + c * ey
             norm = np.hypot(gx, gy)
-            q = search_speed / _maximum(norm, 1e-12)
             if norm > 1e-9:
+                q = cp.search_speed / norm
                 hx, hy = gx * q, gy * q
             else:
                 hx, hy = 0.0, 0.0
@@ -222,14 +250,19 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
                 dx, dy = dx + tx, dy + ty
             else:
                 dx, dy = tx, ty
-        vx = gain * fx
-        vy = gain * fy
+        vx = cp.gain * fx
+        vy = cp.gain * fy
+        if contact_stop > 0.0 and with_drift and not cp.contact_stop_drift:
+            # the springs only: a drift may still push through a contact
+            vx, vy = without_contacts(vx, vy, ir[i], cp.dirs, contact_stop)
         if with_drift:
             vx = vx + dx
             vy = vy + dy
+        if contact_stop > 0.0 and (cp.contact_stop_drift or not with_drift):
+            vx, vy = without_contacts(vx, vy, ir[i], cp.dirs, contact_stop)
         speed = np.hypot(vx, vy)
-        if speed > speed_max:
-            cap = speed_max / _maximum(speed, 1e-300)
+        if speed > cp.speed_max:
+            cap = cp.speed_max / speed
             vx = vx * cap
             vy = vy * cap
             speed = np.hypot(vx, vy)
@@ -237,121 +270,3 @@ def commands(poses, cos, sin, pairs, eidx, both_ways, linked, inside, flags, cal
         xs[i], ys[i] = vx, vy
         speeds[i] = speed
     return force, world_force, driven, xs, ys, speeds
-
-
-@numba.njit(cache=True)
-def heading_errors(angle, reverse):
-    """``velocity_to_unicycle``'s heading errors (M,) and ``backwards`` (M,) bool from the
-    command angles (M,) (``fpmath.arctan2(vy, vx)``); where ``reverse`` (M,) bool, a command
-    behind the robot is followed backwards."""
-    m = angle.shape[0]
-    err = np.empty(m)
-    back = np.zeros(m, dtype=np.bool_)
-    half_pi = 0.5 * np.pi
-    for i in range(m):
-        a = angle[i]
-        if reverse[i] and abs(a) > half_pi:
-            back[i] = True
-            err[i] = a - np.copysign(np.pi, a)
-        else:
-            err[i] = a
-    return err, back
-
-
-@numba.njit(cache=True)
-def wheels_and_search(driven, err, back, along, speeds, ir, requests, mode, timer, patience,
-                      undamped, has_undamped, front_cols, right_cols, alpha, dt, wait_time,
-                      lost_time, follow_timeout, leave_time, ir_range, deadband, turn_gain,
-                      search_speed, turn, follow_gain, follow_distance, half_axle,
-                      wheel_radius, max_wheel_speed):
-    """The rest of :func:`~swarm_mj.controller.behaviour.behaviour` for N robots.
-
-    Args:
-        driven: (N,) bool; ``err``, ``back``, ``along`` (= ``fpmath.cos(err)``), ``speeds``:
-            (N,), of the spring command of a driven robot, else of its HOME command
-            (:func:`commands`, :func:`heading_errors`).
-        ir: (N, 8) m; requests: (N,) bool; mode (N,) int8, timer, patience (N,) s.
-        undamped: (N,) bool (used with ``has_undamped``).
-        front_cols, right_cols: int64 sensor columns of ``MotionParams.front`` / ``right``.
-        The rest: :class:`MotionParams` fields (``turn`` = ``search_turn_rate``,
-        ``half_axle`` = half the axle track).
-
-    Returns:
-        ``(wheels (N, 2) rad/s, mode (N,) int8, timer (N,), patience (N,))``.
-    """
-    n = driven.shape[0]
-    wheels = np.empty((n, 2))
-    new_mode = np.empty(n, dtype=np.int8)
-    new_timer = np.empty(n)
-    new_patience = np.empty(n)
-    for i in range(n):
-        front_seen = False
-        for c in front_cols:
-            if ir[i, c] < ir_range:
-                front_seen = True
-        right_dist = np.inf
-        for c in right_cols:
-            right_dist = _minimum(right_dist, ir[i, c])
-        right_seen = right_dist < ir_range
-        # the search state machine
-        req = requests[i]
-        md = np.int64(mode[i])
-        tm = timer[i] + dt
-        if alpha and req:
-            md = WAIT
-            tm = 0.0
-        wait_over = md == WAIT and tm >= wait_time
-        if wait_over:
-            md = FOLLOW
-        start_follow = md == HOME and front_seen
-        if start_follow:
-            md = FOLLOW
-        if md == FOLLOW and (front_seen or right_seen or start_follow or wait_over):
-            tm = 0.0
-        if md == FOLLOW and tm >= lost_time:
-            md = HOME
-        pt = patience[i] + dt if (md == FOLLOW and not req) else 0.0
-        if follow_timeout > 0.0 and md == FOLLOW and pt >= follow_timeout:
-            md = LEAVE
-            tm = 0.0
-            pt = 0.0
-        if md == LEAVE and tm >= leave_time:
-            md = HOME
-        dr = driven[i]
-        if dr:
-            md = HOME
-            tm = 0.0
-            pt = 0.0
-        new_mode[i] = md
-        new_timer[i] = tm
-        new_patience[i] = pt
-        # the spring command (reverse allowed) or the HOME command (forwards)
-        if dr or md == HOME or md == LEAVE:
-            sp = speeds[i]
-            db = deadband
-            if dr and has_undamped and undamped[i]:
-                db = 0.0
-            if sp >= db:
-                v = -sp * along[i] if back[i] else sp * along[i]
-                w = turn_gain * err[i]
-            else:
-                v, w = 0.0, 0.0
-            if not dr:
-                w = _clip(w, -turn, turn)
-        elif md == FOLLOW:
-            if front_seen:
-                v, w = 0.0, turn
-            elif right_seen:
-                v = search_speed
-                w = _clip(follow_gain * (follow_distance - right_dist), -turn, turn)
-            else:
-                v, w = 0.5 * search_speed, -0.5 * turn
-        else:
-            v, w = 0.0, 0.0
-        left = (v - w * half_axle) / wheel_radius
-        right = (v + w * half_axle) / wheel_radius
-        peak = _maximum(abs(left), abs(right))
-        scale = max_wheel_speed / _maximum(peak, 1e-300) if peak > max_wheel_speed else 1.0
-        wheels[i, 0] = left * scale
-        wheels[i, 1] = right * scale
-    return wheels, new_mode, new_timer, new_patience
