@@ -185,3 +185,17 @@ def test_the_key_reference_lists_every_key_with_its_unit():
             row = next(line for line in doc.splitlines() if line.startswith(f"| `{key}` |"))
             assert spec.unit in row
     assert "| `motion.call_drift` | moved to `recruit.call_drift` |" in doc
+
+
+def test_the_recruit_orders_are_the_growth_engines():
+    from swarm_mj.growth.recruit_order import RECRUIT_ORDERS
+
+    assert SCHEMA["recruit"]["order"].choices == tuple(RECRUIT_ORDERS)
+
+
+def test_the_growth_engine_receives_the_recruit_section():
+    from swarm_mj.sim.trial import Trial
+
+    cfg = validate({**BASE, "recruit": {"order": "outward", "no_cross": True}}, "x.toml")
+    trial = Trial(cfg, seed=0)
+    assert (trial.growth.recruit_order, trial.growth.recruit_no_cross) == ("outward", True)

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_mj.config.sections import RecruitSettings
 from swarm_mj.growth.agents import (
     ABORT,
     ACCEPT,
@@ -75,17 +76,16 @@ class Growth(GrowthChecks, AgentHandlers):
         refuse_memory: steps a recruiter skips a neighbour that refused it; default ``retry``.
         repair_timeout: steps of silence after which a link is given up (self-repair,
             :mod:`.repair`); 0 = no repair (links last for ever).
-        recruit_order: whom a recruiter asks first: ``"id"`` (round-robin over its
-            neighbours in id order, the default) or ``"clearance"`` (by position: the
-            neighbour farthest from the recruiter and from every robot of the structure
-            among the recruiter's connections first; needs ``positions`` in
-            :meth:`step`, see :func:`~swarm_mj.growth.recruit_order.clearance_order`), or
-            ``"outward"`` (the neighbour furthest out along the recruiter's growth direction
-            first, :func:`~swarm_mj.growth.recruit_order.outward_order`).
-        recruit_no_cross: a recruiter does not ask a neighbour whose link would cross a
-            link of one of its connections (robots announce where their link partners are
-            to their connections; needs ``positions`` in :meth:`step`,
-            :func:`~swarm_mj.growth.recruit_order.without_crossings`). Off by default.
+        recruit: the ``[recruit]`` section (:class:`~swarm_mj.config.sections.RecruitSettings`):
+            whom a recruiter asks first (``order``: ``"id"``, round-robin over its
+            neighbours in id order, the default; ``"clearance"``, the neighbour farthest
+            from the recruiter and from every robot of the structure among its connections,
+            :func:`~swarm_mj.growth.recruit_order.clearance_order`; ``"outward"``, the
+            neighbour furthest out along its growth direction,
+            :func:`~swarm_mj.growth.recruit_order.outward_order`) and ``no_cross`` (it does
+            not ask a neighbour whose link would cross a link of one of its connections,
+            :func:`~swarm_mj.growth.recruit_order.without_crossings`). Anything but the
+            defaults needs ``positions`` in :meth:`step`. Its call keys are the motion's.
 
     ``silent`` (N,) bool marks agents that neither send nor receive (dead robots, dead
     radios; set with :meth:`silence`): they take no part in any step.
@@ -94,14 +94,14 @@ class Growth(GrowthChecks, AgentHandlers):
     def __init__(self, genome: Genome, n_agents: int, medium: Medium, seed_agent: int = 0, *,
                  retry: int | None = None,
                  timeout: int | None = None, refuse_memory: int | None = None,
-                 repair_timeout: int = 0, recruit_order: str = "id",
-                 recruit_no_cross: bool = False):
+                 repair_timeout: int = 0, recruit: RecruitSettings | None = None):
         n = int(n_agents)
-        if recruit_order not in RECRUIT_ORDERS:
+        recruit = RecruitSettings() if recruit is None else recruit
+        if recruit.order not in RECRUIT_ORDERS:
             raise ValueError(
-                f"recruit_order must be one of {RECRUIT_ORDERS}, got {recruit_order!r}")
-        self.recruit_order = recruit_order
-        self.recruit_no_cross = bool(recruit_no_cross)
+                f"recruit.order must be one of {RECRUIT_ORDERS}, got {recruit.order!r}")
+        self.recruit_order = recruit.order
+        self.recruit_no_cross = bool(recruit.no_cross)
         self._positions: np.ndarray | None = None
         if n < 1:
             raise ValueError(f"n_agents must be >= 1, got {n_agents}")
@@ -246,9 +246,9 @@ class Growth(GrowthChecks, AgentHandlers):
     def step(self, graph: Graph, positions: np.ndarray | None = None) -> StepReport:
         """Advance every agent by one step on the connections ``graph``.
 
-        ``positions`` (N, 2) m: where the agents are; used only by ``recruit_order =
-        "clearance"``, where each recruiter reads the positions of its own connections
-        (relative to itself, as its range-and-bearing sensing gives them)."""
+        ``positions`` (N, 2) m: where the agents are; used only by a ``recruit`` order other
+        than ``"id"`` and by ``no_cross``, where each recruiter reads the positions of its
+        own connections (relative to itself, as its range-and-bearing sensing gives them)."""
         if graph.n != self.n:
             raise ValueError(f"graph has {graph.n} agents, growth has {self.n}")
         if self.recruit_order != "id" or self.recruit_no_cross:

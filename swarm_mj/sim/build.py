@@ -49,11 +49,10 @@ def build_world(cfg: ExperimentConfig, rng: np.random.Generator):
 def growth(cfg: ExperimentConfig, genome, medium, seed_robot: int) -> Growth:
     """The growth protocol of every robot, with ``[recruit]``'s order and the repair
     timeout in ticks."""
-    w, rec = cfg.world, cfg.recruit
+    w = cfg.world
     repair_steps = int(np.ceil(cfg.repair.timeout / w.control_period - 1e-9))
     return Growth(genome, w.n_robots, medium, seed_agent=seed_robot,
-                  repair_timeout=repair_steps, recruit_order=rec.order,
-                  recruit_no_cross=rec.no_cross)
+                  repair_timeout=repair_steps, recruit=cfg.recruit)
 
 
 def motion_params(cfg: ExperimentConfig, world) -> MotionParams:

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from swarm_mj.config.sections import RecruitSettings
 from swarm_mj.growth import Growth, Medium, classify, complete_graph, load_genome
 from swarm_mj.growth.recruit_order import clearance_order
 
@@ -30,7 +31,8 @@ def test_clearance_ties_keep_id_order_and_no_anchor_is_its_own():
 def _grow(order, pos, xn=2, steps=60):
     genome = load_genome("chain", {"xN": xn})
     n = len(pos)
-    gr = Growth(genome, n, Medium(np.random.default_rng(0)), recruit_order=order)
+    gr = Growth(genome, n, Medium(np.random.default_rng(0)),
+                recruit=RecruitSettings(order=order))
     graph = complete_graph(n)
     for _ in range(steps):
         gr.step(graph, positions=pos)
@@ -59,11 +61,13 @@ def test_a_chain_grows_outward_by_clearance():
 
 def test_clearance_needs_positions_and_a_known_order():
     genome = load_genome("chain", {"xN": 3})
-    gr = Growth(genome, 4, Medium(np.random.default_rng(0)), recruit_order="clearance")
+    gr = Growth(genome, 4, Medium(np.random.default_rng(0)),
+                recruit=RecruitSettings(order="clearance"))
     with pytest.raises(ValueError, match="needs positions"):
         gr.step(complete_graph(4))
-    with pytest.raises(ValueError, match="recruit_order"):
-        Growth(genome, 4, Medium(np.random.default_rng(0)), recruit_order="nearest")
+    with pytest.raises(ValueError, match="recruit.order must be one of"):
+        Growth(genome, 4, Medium(np.random.default_rng(0)),
+               recruit=RecruitSettings(order="nearest"))
 
 
 def test_outward_prefers_the_robot_straight_ahead_of_the_parent_to_parent_line():
@@ -125,7 +129,7 @@ def test_no_cross_skips_the_robot_behind_a_link_of_the_structure():
                     [0.35, 0.0],   # 5: free, beyond the link 1-2
                     [-0.3, 0.0]])  # 6: free, away from it
     gr = Growth(genome, len(pos), Medium(np.random.default_rng(0)), seed_agent=1,
-                recruit_order="outward", recruit_no_cross=True)
+                recruit=RecruitSettings(order="outward", no_cross=True))
     for k, (p, c) in enumerate([(1, 2), (2, 3), (3, 4)]):
         gr.agent(p).out_links.append((c, 0, k + 1))
         gr.agent(c).in_links.append((p, 0, k + 1))
@@ -154,7 +158,8 @@ def test_a_leg_root_grows_away_from_the_body_ties_in_id_order():
     def leg_of(flip):
         p = pos.copy()
         p[:, 1] *= flip
-        gr = Growth(genome, len(p), Medium(np.random.default_rng(0)), recruit_order="outward")
+        gr = Growth(genome, len(p), Medium(np.random.default_rng(0)),
+                    recruit=RecruitSettings(order="outward"))
         graph = complete_graph(len(p))
         for _ in range(200):
             gr.step(graph, positions=p)
