@@ -1,7 +1,9 @@
 """The colour code shared by every sink (the paper's Figs. 2-4).
 
 Robots: recruiting blue, accepting grey, integrated green. Connections thin grey. Links: X
-green, Y red, further port types distinct colours. Link colours are darker and more
+blue, Y vermillion, the third port type bluish green (the Okabe-Ito colours, told apart with
+every common colour-blindness, where the paper's green and red are not), further port types
+distinct colours. Link colours are darker and more
 saturated than the robot fills, so a link stays visible on top of an integrated (green) robot.
 
 The pictures and videos are drawn on white; rerun's viewer draws on near-black (dark theme)
@@ -38,9 +40,9 @@ STATE_RGB_LIT[DEAD] = (5, 5, 5)
 #: Link colours per port index: X, Y, then further port types.
 PORT_RGB = np.array(
     [
-        (0, 140, 0),  # X  green
-        (220, 0, 0),  # Y  red
-        (230, 140, 0),  # orange
+        (0, 114, 178),  # X  blue (Okabe-Ito)
+        (213, 94, 0),  # Y  vermillion (Okabe-Ito)
+        (0, 158, 115),  # bluish green (Okabe-Ito)
         (150, 0, 190),  # purple
         (0, 170, 190),  # cyan
         (200, 0, 140),  # magenta

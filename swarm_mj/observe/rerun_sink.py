@@ -18,7 +18,7 @@ Entities (one batched call per entity per tick; timelines ``step`` and ``sim_tim
 ``world/connections``      LineStrips2D, thin grey: the pruned Delaunay graph
 ``world/links``            AnyValues ``parent``, ``child``, ``port`` (the link list, to read
                            back), one row per tick
-``world/links/<port>``     LineStrips2D per port type (X green, Y red, ...)
+``world/links/<port>``     LineStrips2D per port type (X blue, Y vermillion, ...)
 ``world/forces``           Arrows2D, spring force x ``force_scale`` (m per N)
 ``world/ir``               LineStrips2D, the IR rays that see something (rim to hit point)
 ``log/events``             TextLog, all events of a tick in one ``send_columns`` call

@@ -79,10 +79,12 @@ def test_video3d(tmp_path, renderable):
     assert video.shape == (n, 200, 240, 3)
     assert not_blank(video[-1])
     last = video[-1].astype(np.int64)
-    # links are drawn as matte capsules: look for strongly green and strongly red pixels
-    green = (last[..., 1] > last[..., 0] + 60) & (last[..., 1] > last[..., 2] + 60)
-    red = (last[..., 0] > last[..., 1] + 80) & (last[..., 0] > last[..., 2] + 80)
-    assert green.sum() > 10 and red.sum() > 10
+    # links are drawn as matte capsules: look for X-blue pixels (green about 0.64 of blue,
+    # where a recruiting robot's blue has far less green) and Y-vermillion ones
+    r, g, b = last[..., 0], last[..., 1], last[..., 2]
+    x_blue = (b > r + 60) & (g > 0.45 * b) & (g < 0.85 * b)
+    y_vermillion = (r > g + 80) & (r > b + 80)
+    assert x_blue.sum() > 10 and y_vermillion.sum() > 10
 
 
 def test_video3d_needs_a_world(tmp_path, scene):
