@@ -10,15 +10,27 @@ both fidelities, ``morph_ring``, ``push_box``, ``move_creature``, a faulted Fig.
 repair, and three whole-model bench trials (1,000 robots x 60 ticks, 100 x 150 and
 300 x 150, planar).
 
-Each line: ``case  ticks  phenotype  sha256``. The last line hashes all the lines above it.
+Each line: ``case  ticks  phenotype  sha256  golden``. The third column is the grown
+structure's phenotype (``match`` = the target); the fifth compares the line with
+``tests/golden/fingerprint.json`` (in a clone of the repository): ``same``, ``DIFFERS``, or
+``-`` where the golden has no such case. The last line hashes all the lines above it and
+says how many are the same as the golden; the command exits 1 when any differs (or when the
+golden was written with other dependency versions, whose bits need not agree), so that
+``make fingerprint`` fails on a change of results.
 """
 
 from __future__ import annotations
 
 import argparse
 import hashlib
+import json
+import platform
 import sys
 from dataclasses import dataclass
+from pathlib import Path
+
+#: The frozen fingerprint the suite checks (``tests/test_portable.py``), where there is one.
+GOLDEN = Path(__file__).resolve().parents[2] / "tests" / "golden" / "fingerprint.json"
 
 PAPER = ("fig4_creature", "fig5_creature", "fig5h_chain9", "fig5i_t3p6")
 
@@ -121,6 +133,8 @@ def main(args: argparse.Namespace) -> int:
         raise UserError("--only", "", repr(args.only), "text in a case name, e.g. fig5 or bench")
     if args.workers < 1:
         raise UserError("--workers", "", str(args.workers), "an integer >= 1")
+    golden, why = _golden()
+    same = differs = 0
     total = hashlib.sha256()
     width = max(len(c.name) for c in cases)
     if args.workers == 1:
@@ -135,10 +149,37 @@ def main(args: argparse.Namespace) -> int:
         for name, ticks, phenotype, digest in results:
             line = f"{name:{width}}  {ticks:6d}  {phenotype:8s}  {digest}"
             total.update(line.encode() + b"\n")
-            print(line, flush=True)
+            want = golden.get(name)
+            verdict = "-" if want is None else "same" if want == (ticks, phenotype, digest) \
+                else "DIFFERS"
+            same += verdict == "same"
+            differs += verdict == "DIFFERS"
+            print(f"{line}  {verdict}", flush=True)
     finally:
         if pool is not None:
             pool.terminate()
-    print(f"{'all':{width}}  {len(cases):6d}  {'':8s}  {total.hexdigest()}")
+    summary = why or f"{same} of {len(cases)} the same as the golden"
+    print(f"{'all':{width}}  {len(cases):6d}  {'':8s}  {total.hexdigest()}  {summary}")
     sys.stdout.flush()
-    return 0
+    return 1 if differs or (why and golden) else 0
+
+
+def _golden() -> tuple[dict, str]:
+    """The golden cases by name -> (ticks, phenotype, sha256), and why they cannot be
+    compared here ("" when they can; no golden file: nothing to compare)."""
+    from swarm_mj.sim.metrics import versions
+
+    if not GOLDEN.is_file():
+        return {}, "no tests/golden/fingerprint.json to compare with"
+    data = json.loads(GOLDEN.read_text())
+    cases = {name: (ticks, phenotype, digest) for name, ticks, phenotype, digest in
+             data["cases"]}
+    if platform.machine() != data["machine"]:
+        return {}, f"the golden is for {data['machine']}, this machine is {platform.machine()}"
+    here = versions()
+    changed = [k for k in sorted(set(here) | set(data["versions"]))
+               if here.get(k) != data["versions"].get(k)]
+    if changed:
+        return cases, (f"the golden was written with other versions ({', '.join(changed)}): "
+                       "compare with care")
+    return cases, ""
