@@ -1,5 +1,5 @@
 """The default layout of a run's rerun recording (its blueprint): the top view, the
-metrics plots (one per scale) and the event log.
+metrics plots (one per scale), the event log and the legend.
 
 Sent by :class:`~swarm_mj.observe.rerun_sink.RerunObserver` with the first frame, once the
 names of the run's metrics are known.
@@ -52,7 +52,9 @@ def default_blueprint(metric_names=None):
             rrb.Spatial2DView(name="top view", origin="/", contents=["/world/**"]),
             rrb.Vertical(
                 rrb.Vertical(*plots),
-                rrb.TextLogView(name="events", origin="/log"),
+                rrb.Horizontal(rrb.TextLogView(name="events", origin="/log"),
+                               rrb.TextDocumentView(name="legend", origin="/legend"),
+                               column_shares=[3, 2]),
                 row_shares=[4, 1],
             ),
             column_shares=[3, 2],

@@ -26,6 +26,7 @@ Entities (one batched call per entity per tick; timelines ``step`` and ``sim_tim
                            messages_dropped (and any other metric given); the blueprint
                            (:mod:`.rerun_blueprint`) plots them in METRIC_VIEWS, one plot
                            per scale
+``legend`` (static)        TextDocument (Markdown): what each colour and mark means
 ``summary`` (static)       TextDocument: the run's metrics.json, at close
 =========================  ==================================================================
 
@@ -55,6 +56,7 @@ import swarm_mj.observe.move_layer as move_layer
 from swarm_mj.errors import RunError
 from swarm_mj.observe.base import STATE_NAMES, Frame, SceneInfo
 from swarm_mj.observe.rerun_blueprint import default_blueprint
+from swarm_mj.observe.rerun_legend import legend_markdown
 from swarm_mj.observe.robot_labels import robot_details, robot_labels
 
 MODES = ("save", "spawn", "serve")
@@ -206,6 +208,8 @@ class RerunObserver:
             "seed_robot": scene.seed_robot,
         }
         rec.log("scene", rr.TextDocument(json.dumps(info, indent=2)), static=True)
+        rec.log("legend", rr.TextDocument(legend_markdown(scene.port_names, self._rgb),
+                                          media_type=rr.MediaType.MARKDOWN), static=True)
         move_layer.log_rerun(rr, rec, scene, None, static=True)  # goal zones
 
     # ----------------------------------------------------------------- record

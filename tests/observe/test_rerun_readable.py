@@ -153,3 +153,22 @@ def test_unknown_metric_gets_the_other_plot(tmp_path):
     path = tmp_path / "other.rrd"
     run_observer(RerunObserver("save", path, recording_id="o"), scene, frames)
     assert metric_plots(path)["other metrics"] == ["/metrics/custom_count"]
+
+
+def test_the_recording_has_a_legend_of_every_mark(small):
+    """The legend names every robot state, every port type's link, the connections, the
+    force arrows and the IR rays, each with the colour the recording draws it in."""
+    (row,) = rows_of(small, "/legend")
+    text = next(v for k, v in row.items() if k.endswith(":text"))
+    text = text[0] if isinstance(text, list) else text
+    for name in STATE_NAMES:
+        assert name in text
+    drawn = drawn_colours(small)
+    for entity, words in (("/world/links/X", "X link"), ("/world/links/Y", "Y link"),
+                          ("/world/forces", "spring force"), ("/world/ir", "IR rays"),
+                          ("/world/connections", "connections")):
+        (rgb,) = drawn[entity]
+        line = next(line for line in text.splitlines() if words in line)
+        assert "#{:02x}{:02x}{:02x}".format(*rgb) in line, (entity, line)
+    views = blueprint_views(small)
+    assert "legend" in views
