@@ -14,7 +14,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from swarm_mj.campaign.report import build_report
+    if (args.folder / "study.db").exists():  # a study's folder (swarm-mj tune)
+        from swarm_mj.tune.report import build_report
+    else:
+        from swarm_mj.campaign.report import build_report
 
     path = build_report(args.folder)
     print(f"report in {path}")
