@@ -77,9 +77,11 @@ def main(args: argparse.Namespace) -> int:
         got = run_study(study, out, executor, quiet=args.quiet)
         t0 = time.perf_counter()
         val = validate(study, got["study"], out, executor)
-        manifest["validation_wall_s"] = time.perf_counter() - t0
-        manifest["validation_trials_run"] = val["ran"]
-        write_json_atomic(out / "tune.json", manifest)
+        ost = got["study"]  # the cost of every invocation, summed in the study
+        ost.set_user_attr("validation_wall_s", ost.user_attrs.get("validation_wall_s", 0.0)
+                          + (time.perf_counter() - t0) * (val["ran"] > 0))
+        ost.set_user_attr("validation_trials_run",
+                          ost.user_attrs.get("validation_trials_run", 0) + val["ran"])
         path = build_report(out)
     finally:
         signal.signal(signal.SIGTERM, previous)

@@ -138,10 +138,12 @@ def build_report(out: Path) -> Path:
               f"{ost.user_attrs.get('trials_run', 0)} trials run by the search in "
               f"{wall:.0f} s wall ({manifest['sampler']} sampler, seed "
               f"{manifest['sampler_seed']}, batches of {manifest['batch']})"
-              + (f"; validation {manifest.get('validation_wall_s', 0):.0f} s" if val else "")
+              + (f"; validation of the base and the best "
+                 f"{len(val['candidates']) - 1}: "
+                 f"{ost.user_attrs.get('validation_trials_run', 0)} trials in "
+                 f"{ost.user_attrs.get('validation_wall_s', 0.0):.0f} s" if val else "")
               + ".", ""]
     if val:
-        lines[0:0] = []
         lines += ["## Answer", "", _answer(manifest, val), "",
                   f"## Best candidates, on tuning seeds {_seeds(manifest['seeds'])} and "
                   f"held-out seeds {_seeds(manifest['validate_seeds'])}", "",

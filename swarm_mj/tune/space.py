@@ -82,6 +82,21 @@ def _number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def flatten_space(table: Any, prefix: str = "") -> Any:
+    """Dotted keys from ``[tune.space]``: a table holding an entry key (low, high,
+    choices, ...) is an entry; any other table is a level of the dotted key."""
+    if not isinstance(table, dict):
+        return table
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, dict) and value and not set(value) & set(_ENTRY_KEYS):
+            out.update(flatten_space(value, dotted + "."))
+        else:
+            out[dotted] = value
+    return out
+
+
 def parse_space(source: str, table: Any) -> tuple[Param, ...]:
     """Validate ``[tune.space]`` (already flattened to dotted keys) into :class:`Param`s,
     in file order; a range outside a key's bounds, an empty space or a bad entry is a

@@ -40,7 +40,7 @@ from swarm_mj.campaign.spec import Sweep, _check_key, _flatten, load_sweep, pars
 from swarm_mj.config import load_experiment, read_toml
 from swarm_mj.errors import UserError, check_known_keys
 from swarm_mj.tune.objective import ACROSS, Objective, parse_objective
-from swarm_mj.tune.space import Param, parse_space
+from swarm_mj.tune.space import Param, flatten_space, parse_space
 
 SAMPLERS = ("tpe", "cmaes", "random")
 _TUNE_KEYS = ("name", "description", "base", "seeds", "validate_seeds", "candidates", "batch",
@@ -223,7 +223,7 @@ def load_study(path: str | Path, quick: bool = False) -> Study:
             raise UserError(source, f"tune.{key}", repr(table[key]), "a string")
     fixed = _fixed(source, "tune.set", table.get("set", {}))
     fixed.update(_fixed(source, "tune.quick.set", q.get("set", {})))
-    space = parse_space(source, _flatten(table.get("space", {})))
+    space = parse_space(source, flatten_space(table.get("space", {})))
     objectives, tie = _objectives(source, table.get("objective", {}))
     base = load_sweep(base_path, seeds=list(seeds))
     varied = {k for d in base.dimensions for k in d.keys}
