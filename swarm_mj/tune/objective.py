@@ -10,8 +10,8 @@ A metric is a rate, or a column with a statistic:
 A time column (``t_*_s``) of a trial that never reached that time counts as the trial's
 ``sim_time_s`` (the time it was stopped at), so a candidate that never completes is slow,
 not missing. An objective is a metric or a small expression over metrics
-(``success_rate - 0.001 * t_complete_s.median``: numbers, metrics, + - * / and
-parentheses). With a sweep as the base, each point (scenario) gives a value and ``across``
+(``success_rate - 0.001 * t_complete_s.median``: numbers, metrics, + - * /,
+parentheses, abs, min and max). With a sweep as the base, each point (scenario) gives a value and ``across``
 combines them: ``worst`` (default), ``mean`` or ``best``.
 """
 
@@ -36,6 +36,7 @@ COLUMNS = (
 STATS = ("median", "mean", "min", "max", "q1", "q3")
 METRICS = RATES + tuple(f"{c}.{s}" for c in COLUMNS for s in STATS)
 ACROSS = ("worst", "mean", "best")
+_FUNCS = {"abs": abs, "min": min, "max": max}
 
 
 def success(row: dict) -> bool:
@@ -94,6 +95,9 @@ def _check_node(node: ast.AST, names: set[str]) -> bool:
         return _check_node(node.operand, names)
     if isinstance(node, ast.Constant):
         return isinstance(node.value, (int, float)) and not isinstance(node.value, bool)
+    if isinstance(node, ast.Call):
+        return isinstance(node.func, ast.Name) and node.func.id in _FUNCS and not \
+            node.keywords and bool(node.args) and all(_check_node(a, names) for a in node.args)
     dotted = _dotted(node)
     if dotted is None:
         return False
@@ -118,6 +122,8 @@ def _eval(node: ast.AST, values: dict[str, float]) -> float:
         return -v if isinstance(node.op, ast.USub) else v
     if isinstance(node, ast.Constant):
         return float(node.value)
+    if isinstance(node, ast.Call):
+        return _FUNCS[node.func.id](*(_eval(a, values) for a in node.args))
     return values[_dotted(node)]
 
 
@@ -170,7 +176,7 @@ def parse_objective(source: str, where: str, text: object, direction: str, acros
     names: set[str] = set()
     if not _check_node(tree, names):
         raise UserError(source, where, repr(text),
-                        "numbers, metrics, + - * / and parentheses only")
+                        "numbers, metrics, + - * /, parentheses, abs, min, max only")
     for name in sorted(names):
         if name not in METRICS:
             raise UserError(source, where, f"the metric {name!r}{did_you_mean(name, METRICS)}",

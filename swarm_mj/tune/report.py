@@ -148,13 +148,18 @@ def build_report(out: Path) -> Path:
                   f"## Best candidates, on tuning seeds {_seeds(manifest['seeds'])} and "
                   f"held-out seeds {_seeds(manifest['validate_seeds'])}", "",
                   "Success: k/n [95 % Wilson]; medians [~95 % order-statistic interval].", "",
-                  "| candidate | values | tuning | held-out |", "|---|---|---|---|"]
+                  "| candidate | values | tuning | held-out |"
+                  + "".join(f" held-out, {a['label']} |" for a in manifest.get("validate_at", []))
+                  , "|---|---|---|---|" + "---|" * len(manifest.get("validate_at", []))]
         for c in val["candidates"]:
             name = "base" if c["candidate"] < 0 else f"#{c['candidate']}"
             values = ", ".join(f"{k}={_fmt(v)}" for k, v in c["values"].items()) or \
                 "(the base experiment)"
+            at = c.get("validate_at", {})
             lines.append(f"| {name} | {values} | {_scen_text(c['tune'], names)} | "
-                         f"{_scen_text(c['validate'], names)} |")
+                         f"{_scen_text(c['validate'], names)} |"
+                         + "".join(f" {_scen_text(at.get(a['label']), names)} |"
+                                   for a in manifest.get("validate_at", [])))
         lines.append("")
     lines += _plots(ost, manifest, out)
     lines += ["## Space", "", "| key | searched |", "|---|---|"] + [

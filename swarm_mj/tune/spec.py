@@ -10,6 +10,9 @@
     candidates = 40                   # budget
     batch = 4                         # candidates asked, run in parallel, told in order
     validate_top = 3                  # best candidates run on validate_seeds
+    [[tune.validate_at]]              # optional: held-out conditions the search never saw
+    label = "150 robots"              # (each: keys set on top of every scenario)
+    set = { "world.n_robots" = 302, "genome.params.xN" = 51 }
     sampler = "tpe"                   # or "cmaes", "random"
     sampler_seed = 0
     [tune.set]                        # fixed keys of every trial (as sweep.set)
@@ -44,9 +47,11 @@ from swarm_mj.tune.space import Param, flatten_space, parse_space
 
 SAMPLERS = ("tpe", "cmaes", "random")
 _TUNE_KEYS = ("name", "description", "base", "seeds", "validate_seeds", "candidates", "batch",
-              "validate_top", "sampler", "sampler_seed", "set", "space", "objective", "quick")
+              "validate_top", "sampler", "sampler_seed", "set", "space", "objective", "quick",
+              "validate_at")
 _OBJ_KEYS = ("maximize", "minimize", "then_maximize", "then_minimize", "across", "pareto")
-_QUICK_KEYS = ("candidates", "batch", "seeds", "validate_seeds", "validate_top", "set")
+_QUICK_KEYS = ("candidates", "batch", "seeds", "validate_seeds", "validate_top", "set",
+               "validate_at")
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,7 @@ class Study:
     objectives: tuple[Objective, ...]  # one, or several (a Pareto front)
     tiebreak: Objective | None = None
     quick: bool = False
+    validate_at: tuple[tuple[str, dict[str, Any]], ...] = ()  # (label, keys set)
 
     def settings(self, point_index: int, values: dict[str, Any]) -> dict[str, Any]:
         """The keys a trial of a candidate (``values``) at a base point sets."""
@@ -89,6 +95,7 @@ class Study:
             "seeds": list(self.seeds), "validate_seeds": list(self.validate_seeds),
             "candidates": self.candidates, "batch": self.batch,
             "validate_top": self.validate_top, "sampler": self.sampler,
+            "validate_at": [{"label": lb, "set": v} for lb, v in self.validate_at],
             "sampler_seed": self.sampler_seed, "set": self.fixed, "quick": self.quick,
             "space": [{"key": p.key, "range": p.describe()} for p in self.space],
             "objectives": [{"text": o.text, "direction": o.direction, "across": o.across}
@@ -225,6 +232,7 @@ def load_study(path: str | Path, quick: bool = False) -> Study:
     fixed.update(_fixed(source, "tune.quick.set", q.get("set", {})))
     space = parse_space(source, flatten_space(table.get("space", {})))
     objectives, tie = _objectives(source, table.get("objective", {}))
+    validate_at = _validate_at(source, pick("validate_at", []))
     base = load_sweep(base_path, seeds=list(seeds))
     varied = {k for d in base.dimensions for k in d.keys}
     for p in space:
@@ -235,9 +243,35 @@ def load_study(path: str | Path, quick: bool = False) -> Study:
                   source=source, description=table.get("description", ""), base=base,
                   seeds=seeds, validate_seeds=validate, candidates=candidates, batch=batch,
                   validate_top=top, sampler=sampler, sampler_seed=sampler_seed, fixed=fixed,
-                  space=space, objectives=objectives, tiebreak=tie, quick=quick)
+                  space=space, objectives=objectives, tiebreak=tie, quick=quick,
+                  validate_at=validate_at)
+    for label, keys in validate_at:
+        clash = sorted(set(keys) & {p.key for p in space})
+        if clash:
+            raise UserError(source, f"tune.validate_at ({label}).set", f"the key {clash[0]!r}, "
+                            "which the space searches", "keys the space leaves alone")
+        for i in range(len(base.points)):
+            try:
+                study.config(i, keys)
+            except UserError as err:
+                raise UserError(source, f"tune.validate_at ({label})", err.found,
+                                err.expected) from None
     _check_ends(study)
     return study
+
+
+def _validate_at(source: str, items: Any) -> tuple[tuple[str, dict[str, Any]], ...]:
+    if not isinstance(items, list):
+        raise UserError(source, "tune.validate_at", repr(items),
+                        "a list of { label = .., set = { key = value } }")
+    out = []
+    for i, item in enumerate(items):
+        where = f"tune.validate_at[{i}]"
+        if not isinstance(item, dict) or not isinstance(item.get("label"), str):
+            raise UserError(source, where, repr(item), "{ label = \"..\", set = {..} }")
+        check_known_keys(source, where, item, ("label", "set"))
+        out.append((item["label"], _fixed(source, f"{where}.set", item.get("set", {}))))
+    return tuple(out)
 
 
 def _check_ends(study: Study) -> None:

@@ -94,12 +94,21 @@ def validate(study, ost, out: Path, executor) -> dict:
         if study.validate_seeds and study.validate_top >= 0 else None
     result = {"ran": tuned.ran + (held.ran if held else 0),
               "reused": tuned.reused + (held.reused if held else 0), "candidates": []}
+    extra = []  # held-out conditions: the same candidates with the condition's keys set
+    for label, keys in study.validate_at:
+        ev = evaluate(study, [(n, {**v, **keys}) for n, v in chosen], study.validate_seeds,
+                      out, executor, phase=f"validate {label}")
+        result["ran"] += ev.ran
+        result["reused"] += ev.reused
+        extra.append((label, ev))
     for number, values in chosen:
         result["candidates"].append({
             "candidate": number, "values": values,
             "tune": summarise(study, tuned.rows[number]),
-            "validate": summarise(study, held.rows[number]) if held else None})
+            "validate": summarise(study, held.rows[number]) if held else None,
+            "validate_at": {label: summarise(study, ev.rows[number]) for label, ev in extra}})
     write_json_atomic(out / "validation.json", result)
-    rows = [r for ev in (tuned, held) if ev for c in ev.rows.values() for p in c for r in p]
+    evs = [tuned, held, *(ev for _, ev in extra)]
+    rows = [r for ev in evs if ev for c in ev.rows.values() for p in c for r in p]
     write_tables(rows, out, ["candidate", "scenario", "phase"])
     return result

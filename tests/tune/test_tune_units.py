@@ -29,6 +29,9 @@ def test_metrics_and_expressions():
                           "maximize", "worst")
     assert obj.value([rows]) == pytest.approx(2 / 3 - 0.06)
     assert obj.value([rows, [row(t=1.0)]]) == pytest.approx(2 / 3 - 0.06)  # the worst
+    dist = parse_objective("s.toml", "w", "abs(t_complete_s.median - 10) + max(1, 2)",
+                           "minimize", "worst")
+    assert dist.value([rows]) == 6.0
     assert math.isnan(metric([row(ok=False)], "shape.body_extension.median"))
     with pytest.raises(UserError, match="numbers, metrics"):
         parse_objective("s.toml", "w", "success_rate ** 2", "maximize", "worst")
