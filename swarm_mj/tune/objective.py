@@ -11,8 +11,8 @@ A time column (``t_*_s``) of a trial that never reached that time counts as the 
 ``sim_time_s`` (the time it was stopped at), so a candidate that never completes is slow,
 not missing. An objective is a metric or a small expression over metrics
 (``success_rate - 0.001 * t_complete_s.median``: numbers, metrics, + - * /,
-parentheses, abs, min and max). With a sweep as the base, each point (scenario) gives a value and ``across``
-combines them: ``worst`` (default), ``mean`` or ``best``.
+parentheses, abs, min and max). With a sweep as the base, each point (scenario) gives a
+value and ``across`` combines them: ``worst`` (default), ``mean`` or ``best``.
 """
 
 from __future__ import annotations

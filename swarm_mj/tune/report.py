@@ -69,19 +69,14 @@ def _plots(ost, manifest: dict, out: Path) -> list[str]:
     fig.savefig(out / "history.png", dpi=110)
     plt.close(fig)
     lines += ["## History", "", "![history](history.png)", ""]
-    try:
-        import warnings
-
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            imp = optuna.importance.get_param_importances(
-                ost, evaluator=optuna.importance.FanovaImportanceEvaluator(seed=0),
-                target=lambda t: t.values[0])
-    except Exception as err:  # noqa: BLE001 - too few or constant candidates
+    if len({t.values[0] for t in done}) < 2:
+        lines += ["## Importances", "", "Not computed: the first objective took one value "
+                  "over every candidate.", ""]
         imp = None
-        lines += ["## Importances", "", f"Not computed: {str(err).splitlines()[0][:160]}", ""]
+    else:
+        imp = _importances(ost, objs)
     if imp:
-        lines += ["## Importances (fANOVA, first objective)", "", "| key | importance |",
+        lines += ["## Importances (PED-ANOVA, first objective)", "", "| key | importance |",
                   "|---|---|"] + [f"| {k} | {v:.3f} |" for k, v in imp.items()] + [""]
         fig, ax = plt.subplots(figsize=(6, 0.4 * len(imp) + 1))
         ax.barh(list(imp)[::-1], list(imp.values())[::-1])
@@ -106,6 +101,25 @@ def _plots(ost, manifest: dict, out: Path) -> list[str]:
         lines += ["## Pareto front", "", f"{len(front)} candidates on the front: "
                   + ", ".join(f"#{n}" for n in sorted(front)), "", "![pareto](pareto.png)", ""]
     return lines
+
+
+def _importances(ost, objs):
+    """PED-ANOVA importances of the first objective, or None (too few candidates)."""
+    import warnings
+
+    import optuna
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            # PED-ANOVA (no scikit-learn, which fANOVA needs): importances for reaching
+            # low target values, so a maximised objective is negated
+            sign = -1.0 if objs[0]["direction"] == "maximize" else 1.0
+            return optuna.importance.get_param_importances(
+                ost, evaluator=optuna.importance.PedAnovaImportanceEvaluator(),
+                target=lambda t: sign * t.values[0])
+    except Exception:  # noqa: BLE001 - too few candidates, or no spread
+        return None
 
 
 def build_report(out: Path) -> Path:
