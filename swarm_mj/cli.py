@@ -22,11 +22,11 @@ COMMANDS = {
     "run": "run one experiment trial end to end",
     "sweep": "run a campaign (a sweep file, or an experiment over seeds): results and report",
     "report": "rebuild a sweep's report (report.md and plots) from its results",
-    "tune": "search experiment keys for a goal (Optuna on campaigns), validated on held-out seeds",
     "bench": "print performance figures",
     "fingerprint": "hash the full state of fixed cases every tick (the bit-identity check)",
     "view": "open a run's recording in rerun, or an experiment's scene in MuJoCo's viewer",
     "migrate": "rewrite experiment or sweep files of an earlier key layout into the current one",
+    "tune": "search experiment keys for a goal (Optuna on campaigns), validated on held-out seeds",
 }
 
 

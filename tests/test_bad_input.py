@@ -231,8 +231,8 @@ CASES = [
      "'wheeled') (see 'swarm-mj run --help')", 2),
     ("unknown-command", {}, ["fly"],
      "swarm-mj: error: argument command: invalid choice: 'fly' (choose from 'grow', 'model', "
-     "'run', 'sweep', 'report', 'bench', 'fingerprint', 'view', 'migrate') (see 'swarm-mj "
-     "--help')", 2),
+     "'run', 'sweep', 'report', 'bench', 'fingerprint', 'view', 'migrate', 'tune') (see "
+     "'swarm-mj --help')", 2),
     # ---- sweep files and sweep arguments
     ("sweep-misspelt-key", sweep('seeds = "0-1"', 'seedz = "0-1"'), SWEEP,
      S + "sweep.seedz: found an unknown key, expected one of name, description, base, seeds, "
@@ -299,7 +299,7 @@ def test_the_corpus_is_big_enough_and_ids_are_unique():
 
 def test_every_shipped_experiment_is_accepted():
     for path in sorted((ROOT / "experiments").rglob("*.toml")):
-        if "genomes" in path.parts or "sweeps" in path.parts:
+        if {"genomes", "sweeps", "studies"} & set(path.parts):
             continue
         load_experiment(path)
 

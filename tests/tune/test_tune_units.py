@@ -91,3 +91,15 @@ def test_a_candidate_evaluated_twice_runs_its_trials_once(tmp_path):
     again = evaluate(study, [(5, values)], study.seeds, tmp_path, FakeExecutor())
     assert (again.ran, again.reused) == (0, 2)
     assert [r["trial_id"] for r in again.rows[5][0]] == [r["trial_id"] for r in first.rows[0][0]]
+
+
+def test_every_shipped_study_is_accepted_with_and_without_quick():
+    from swarm_mj.tune.spec import load_study
+
+    folder = Path(__file__).parents[2] / "experiments" / "studies"
+    studies = [p for p in sorted(folder.glob("*.toml")) if "[tune]" in p.read_text()]
+    assert len(studies) == 5
+    for path in studies:
+        for quick in (False, True):
+            study = load_study(path, quick=quick)
+            assert study.validate_seeds and not set(study.seeds) & set(study.validate_seeds)
