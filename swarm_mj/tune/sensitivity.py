@@ -71,10 +71,13 @@ def run_sensitivity(study, out: Path, executor, quiet: bool = False) -> Path:
              f"({len(cands)} candidates, {got.ran} trials run, {got.reused} reused).", "",
              "Centre: " + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
                                     for k, v in mid.items()) + f" -> {value[0]:.4g}", "",
-             f"| key | levels -> {obj.text} | spread |", "|---|---|---|"]
+             f"| key | levels (* the centre) -> {obj.text} | spread |", "|---|---|---|"]
     for key, spread in ordered:
-        levels = ", ".join(f"{lv:g}: {v:.3g}" if isinstance(lv, float) else f"{lv}: {v:.3g}"
-                           for k, lv, v in rows if k == key)
+        got = [(lv, v) for k, lv, v in rows if k == key] + [(mid[key], value[0])]
+        if all(isinstance(lv, (int, float)) and not isinstance(lv, bool) for lv, _ in got):
+            got.sort()
+        levels = ", ".join((f"{lv:g}" if isinstance(lv, float) else f"{lv}")
+                           + ("*" if lv == mid[key] else "") + f": {v:.3g}" for lv, v in got)
         lines.append(f"| {key} | {levels} | {spread:.3g} |")
     _plot(ordered, obj.text, out)
     lines += ["", "![sensitivity](sensitivity.png)", ""]
