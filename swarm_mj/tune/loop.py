@@ -1,15 +1,17 @@
 """The ask/tell loop: candidates asked in fixed batches, evaluated in parallel, told in
 candidate order, the study kept in ``DIR/study.db`` (Optuna's RDB storage, SQLite).
 
-Determinism: candidate ``k`` is asked with a sampler seeded from (``sampler_seed``, ``k``),
+Determinism: candidate ``k``'s keys are asked with samplers seeded from (``sampler_seed``,
+``k``, the key's index),
 and a batch is told only once all its candidates are evaluated, in order; so candidate
 ``k`` depends only on the candidates of earlier batches, never on the order trials finish
 in or on where they ran (local pool or Dask): a fixed ``sampler_seed`` gives one study.
 
 Resumability: a candidate is an Optuna trial, written to ``study.db`` when it is asked;
 a study killed (even ``kill -9``) and restarted finds the candidates of its unfinished
-batch still ``RUNNING``, evaluates them again from their stored params (their finished
-campaign trials are reused from ``DIR/trials/``), and tells them: no told candidate is
+batch still ``RUNNING``, asks the keys a kill left unasked (the same values: the samplers
+are seeded per key), evaluates them (their finished campaign trials are reused from
+``DIR/trials/``), and tells them: no told candidate is
 lost, none asked twice, and the study is the one an uninterrupted run gives.
 """
 
@@ -26,11 +28,14 @@ from swarm_mj.tune.space import suggest_all
 STUDY_NAME = "tune"
 
 
-def make_sampler(study, number: int):
-    """The sampler candidate ``number`` is asked with (seeded from sampler_seed, number)."""
+def make_sampler(study, number: int, index: int = -1):
+    """The sampler of candidate ``number``'s key ``index`` (-1: the sampler the trial is
+    created with), seeded from (sampler_seed, number, index): a key's value depends on the
+    study's history and these alone, so a candidate whose asking a kill cut short gets,
+    once resumed, the values the uninterrupted study gives it."""
     import optuna
 
-    seed = (study.sampler_seed * 1_000_003 + number) % (2**32)
+    seed = (study.sampler_seed * 1_000_003 + number * 1_009 + index + 1) % (2**32)
     if study.sampler == "random":
         return optuna.samplers.RandomSampler(seed=seed)
     if study.sampler == "cmaes":
@@ -38,6 +43,17 @@ def make_sampler(study, number: int):
                                             n_startup_trials=min(study.batch, 4))
     startup = max(2, min(10, study.candidates // 3))
     return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup)
+
+
+def _suggest(ost, study, trial, number: int) -> dict:
+    """Every key of candidate ``number`` (those stored already are read back), each asked
+    with its own seeded sampler; then the candidate is marked fully asked."""
+    def before(index: int) -> None:
+        ost.sampler = make_sampler(study, number, index)
+
+    values = suggest_all(study.space, trial, before)
+    trial.set_user_attr("asked", True)
+    return values
 
 
 def storage_url(out: Path) -> str:
@@ -93,7 +109,7 @@ def _tell(ost, study, trial_id: int, rows_by_point) -> None:
 def run_study(study, out: Path, executor, quiet: bool = False) -> dict:
     """Ask, evaluate and tell until ``study.candidates`` candidates are finished.
 
-    Returns ``{"ran", "reused", "wall_s"}`` of this invocation."""
+    Returns ``{"ran", "reused"}`` (trials of this invocation) and ``"study"`` (Optuna's)."""
     import optuna
 
     running = optuna.trial.TrialState.RUNNING
@@ -108,11 +124,18 @@ def run_study(study, out: Path, executor, quiet: bool = False) -> dict:
             break
         start = pending[0].number if pending else n
         end = min(start - start % study.batch + study.batch, max(study.candidates, n))
-        batch = [(t._trial_id, t.number, dict(t.params)) for t in pending]
-        while n < end:  # ask the rest of this batch, each with its own seeded sampler
+        batch = []
+        for t in pending:  # asked before a kill: read back, the keys not yet asked asked
+            if t.user_attrs.get("asked"):
+                batch.append((t._trial_id, t.number, dict(t.params)))
+                continue
+            ost.sampler = make_sampler(study, t.number)
+            trial = optuna.Trial(ost, t._trial_id)
+            batch.append((t._trial_id, t.number, _suggest(ost, study, trial, t.number)))
+        while n < end:  # ask the rest of this batch, each with its own seeded samplers
             ost.sampler = make_sampler(study, n)
             trial = ost.ask()
-            batch.append((trial._trial_id, trial.number, suggest_all(study.space, trial)))
+            batch.append((trial._trial_id, trial.number, _suggest(ost, study, trial, n)))
             n += 1
         got = evaluate(study, [(num, vals) for _, num, vals in batch], study.seeds, out,
                        executor)

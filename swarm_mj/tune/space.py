@@ -209,10 +209,13 @@ def _when(source: str, where: str, when: Any, earlier: list[Param]
     return tuple(out)
 
 
-def suggest_all(space: tuple[Param, ...], trial) -> dict[str, Any]:
-    """The values of one candidate: each active key's suggestion, in space order."""
+def suggest_all(space: tuple[Param, ...], trial, before=None) -> dict[str, Any]:
+    """The values of one candidate: each active key's suggestion, in space order;
+    ``before(i)`` is called before key ``i`` is suggested (to seed its sampler)."""
     values: dict[str, Any] = {}
-    for param in space:
+    for index, param in enumerate(space):
         if param.active(values):
+            if before is not None:
+                before(index)
             values[param.key] = param.suggest(trial)
     return values

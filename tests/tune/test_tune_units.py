@@ -103,3 +103,40 @@ def test_every_shipped_study_is_accepted_with_and_without_quick():
         for quick in (False, True):
             study = load_study(path, quick=quick)
             assert study.validate_seeds and not set(study.seeds) & set(study.validate_seeds)
+
+
+@pytest.mark.parametrize("sampler", ["tpe", "random", "cmaes"])
+def test_a_candidate_cut_short_while_asked_resumes_to_the_uninterrupted_study(tmp_path,
+                                                                             sampler):
+    """A kill between a candidate's creation in study.db and its last key: resumed, it gets
+    the values the uninterrupted study gives it, and the study goes on the same."""
+    import dataclasses
+
+    import optuna
+
+    from swarm_mj.tune.candidates import write_candidates
+    from swarm_mj.tune.loop import make_sampler, open_study, run_study
+    from swarm_mj.tune.spec import load_study
+
+    study = load_study(TINY)
+    if sampler == "cmaes":  # CMA-ES: numbers only
+        study = dataclasses.replace(study, space=study.space[:1], sampler=sampler)
+    else:
+        study = dataclasses.replace(study, sampler=sampler)
+    for d in ("clean", "cut"):
+        (tmp_path / d).mkdir()
+    clean = run_study(study, tmp_path / "clean", FakeExecutor(), quiet=True)["study"]
+    cut = open_study(study, tmp_path / "cut")
+    run_study(dataclasses.replace(study, candidates=2), tmp_path / "cut", FakeExecutor(),
+              quiet=True)
+    cut.sampler = make_sampler(study, 2)
+    trial = cut.ask()  # candidate 2 created, its first key asked, then "killed"
+    cut.sampler = make_sampler(study, 2, 0)
+    study.space[0].suggest(trial)
+    assert cut.get_trials()[2].state == optuna.trial.TrialState.RUNNING
+    resumed = run_study(study, tmp_path / "cut", FakeExecutor(), quiet=True)["study"]
+    assert [t.params for t in resumed.get_trials()] == [t.params for t in clean.get_trials()]
+    for ost, d in ((clean, "clean"), (resumed, "cut")):
+        write_candidates(ost, study, tmp_path / d)
+    assert (tmp_path / "cut" / "candidates.csv").read_text() == \
+        (tmp_path / "clean" / "candidates.csv").read_text()
