@@ -102,3 +102,10 @@ screenshots: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+# the shipped tuning studies' --quick budgets, one after another (docs/tuning.md)
+.PHONY: tune-check
+tune-check: $(STAMP)
+	for s in paper_beta_delta paper_alpha_gamma open_bodies push_wheeled physical_timeline; do \
+	  $(VENV)/bin/swarm-mj tune experiments/studies/$$s.toml --quick --quiet \
+	    --out runs/tune/$${s}_quick || exit 1; done
