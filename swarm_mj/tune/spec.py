@@ -232,6 +232,9 @@ def load_study(path: str | Path, quick: bool = False) -> Study:
     fixed.update(_fixed(source, "tune.quick.set", q.get("set", {})))
     space = parse_space(source, flatten_space(table.get("space", {})))
     objectives, tie = _objectives(source, table.get("objective", {}))
+    if sampler == "cmaes" and len(objectives) > 1:
+        raise UserError(source, "tune.sampler", "'cmaes' with several objectives",
+                        "tpe or random for a Pareto front (CMA-ES has one objective)")
     validate_at = _validate_at(source, pick("validate_at", []))
     base = load_sweep(base_path, seeds=list(seeds))
     varied = {k for d in base.dimensions for k in d.keys}

@@ -46,6 +46,7 @@ CASES = [
     (('candidates = 2', 'candidate = 2'), "tune.candidate: found an unknown key"),
     (('validate_seeds = "100"', 'validate_seeds = "1-3"'),
      "tune.validate_seeds: found seeds also in tune.seeds"),
+    (('sampler = "tpe"', 'sampler = "cmaes"'), None),  # cmaes with a Pareto front
     (('[tune.objective]', 'sampler_seed = 1\n[tune.objective]'), None),  # in [tune.space]
     (('low = 0.3, high = 1.2', 'low = 1.3, high = 1.2'), "found low 1.3 >= high 1.2"),
     (('maximize = "success_rate"', 'maximize = "success_rate + __import__"'),
@@ -56,7 +57,12 @@ CASES = [
 @pytest.mark.parametrize(("change", "want"), CASES, ids=[c[0][1][:24] for c in CASES])
 def test_bad_study_file_is_one_line_and_exit_2(tmp_path, capsys, change, want):
     text = STUDY.replace(*change)
-    if want is None:  # a study setting written under [tune.space] (as in the sketch)
+    if want is None and "cmaes" in change[1]:
+        text = text.replace('maximize = "success_rate"\nthen_minimize = "t_complete_s.median"',
+                            'pareto = [{ maximize = "success_rate" }, '
+                            '{ minimize = "t_complete_s.median" }]')
+        want = "tune.sampler: found 'cmaes' with several objectives, expected tpe or random"
+    elif want is None:  # a study setting written under [tune.space] (as in the sketch)
         text = STUDY.replace('"motion.search"', 'sampler_seed = 1\n"motion.search"')
         want = "tune.space.sampler_seed: found a study setting inside [tune.space]"
     assert text != STUDY
