@@ -26,6 +26,7 @@ COMMANDS = {
     "fingerprint": "hash the full state of fixed cases every tick (the bit-identity check)",
     "view": "open a run's recording in rerun, or an experiment's scene in MuJoCo's viewer",
     "migrate": "rewrite experiment or sweep files of an earlier key layout into the current one",
+    "tune": "search experiment keys for a goal (Optuna on campaigns), validated on held-out seeds",
 }
 
 
