@@ -67,6 +67,7 @@ nav:
       - Look at a run: how-to/viewing.md
       - Regression tests on fixed seeds: how-to/regression-tests.md
       - Bring your own controller: controllers.md
+      - Tune and calibrate: tuning.md
       - Learning environments: envs.md
   - The model: model.md
   - Results:
