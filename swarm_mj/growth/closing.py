@@ -113,7 +113,7 @@ class ClosingPorts:
         if not in_structure:
             return False
         cond = self.genome.closing[port]
-        return bool(cond.scalar(agent_env(self.genome, grad, in_state, out_state, peer)))
+        return bool(cond.vector(agent_env(self.genome, grad, in_state, out_state, peer)))
 
     def open_pair(self, graph, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray,
                   in_structure: np.ndarray, linked) -> bool:
@@ -152,7 +152,7 @@ def closing_candidates(genome, grads: list[np.ndarray], ins: list[np.ndarray],
                 if i == j or frozenset((i, j)) in linked:
                     continue
                 env = agent_env(genome, grads[i], ins[i], outs[i], int(grads[j][p]))
-                if cond.scalar(env):
+                if cond.vector(env):
                     rows.append((j, i, p))
     return rows
 

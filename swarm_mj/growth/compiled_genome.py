@@ -5,8 +5,8 @@ Applying the genome to an agent runs every rule in file order; a rule whose cond
 (on the state left by the rules before it) runs its actions in order. An action never
 changes a busy port, and never makes a port busy (only links do).
 
-Two equivalent evaluators are provided: :meth:`Genome.apply_agent` (the per-agent reference:
-one agent, its own state only) and :meth:`Genome.apply_all` (numpy, all agents at once).
+One evaluator, :meth:`Genome.apply_all` (numpy, all agents at once); an agent's result
+depends on its own row only, so one agent is a one-row slice (as the phenotype applies it).
 """
 
 from __future__ import annotations
@@ -81,37 +81,12 @@ class Genome:
         return tuple(gradient_name(p) for p in self.port_names)
 
     # ------------------------------------------------------------------ evaluation
-    def apply_agent(self, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray) -> None:
-        """Apply the genome to ONE agent, in place. Arrays are the agent's rows, shape ``(P,)``.
-
-        This is the reference evaluator: it reads nothing but the agent's own state and the
-        genome's parameters.
-        """
-        env: dict[str, int] = dict(self.params)
-        for k, t in enumerate(self.port_names):
-            env[gradient_name(t)] = int(grad[k])
-            pin, pout = port_names(t)
-            env[pin] = int(in_state[k])
-            env[pout] = int(out_state[k])
-        for rule in self.rules:
-            if not rule.when.scalar(env):
-                continue
-            for act in rule.do:
-                val = act.value.scalar(env)
-                if act.kind == "gradient":
-                    env[act.target] = _wrap32(int(val))
-                elif env[act.target] != BUSY and val != BUSY:
-                    env[act.target] = int(val)
-        for k, t in enumerate(self.port_names):
-            grad[k] = env[gradient_name(t)]
-            pin, pout = port_names(t)
-            in_state[k] = env[pin]
-            out_state[k] = env[pout]
-
     def apply_all(self, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray) -> None:
         """Apply the genome to every agent at once, in place; arrays of shape ``(N, P)``.
 
-        Equivalent, agent by agent, to :meth:`apply_agent` (tested).
+        Each agent's row is a function of its own row and the genome's parameters only
+        (tested): one agent is ``apply_all(grad[None], in_state[None], out_state[None])``.
+        Gradients wrap to int32.
         """
         n = grad.shape[0]
         env: dict[str, object] = dict(self.params)
@@ -137,10 +112,6 @@ class Genome:
             pin, pout = port_names(t)
             in_state[:, k] = env[pin]
             out_state[:, k] = env[pout]
-
-
-def _wrap32(v: int) -> int:
-    return ((v + 2**31) % 2**32) - 2**31
 
 
 def _wrap32_array(v: np.ndarray) -> np.ndarray:

@@ -111,8 +111,7 @@ class Growth(GrowthChecks, AgentHandlers):
         self.n = n
         self.medium = medium
         self.seed_agent = int(seed_agent)
-        self.memo_genome = True  # see _apply_genome
-        self._genome_memo: tuple | None = None
+        self._genome_memo: tuple | None = None  # see _apply_genome
         p = genome.n_ports
         self.retry = int(retry) if retry else 2 * (medium.max_latency + 1) + 1
         self.timeout = int(timeout) if timeout else 3 * self.retry
@@ -308,11 +307,8 @@ class Growth(GrowthChecks, AgentHandlers):
         gradients and port states and of the genome: a step whose states are all those of
         the last call's input gets the last call's output without evaluating the rules
         (most steps, once a structure settles: 60 % of the bench's first 60 ticks, 82 % of
-        a fig5_creature trial). ``memo_genome = False``: always evaluate (the reference)."""
+        a fig5_creature trial)."""
         g, arrays = self.genome, (self.grad, self.in_state, self.out_state)
-        if not self.memo_genome:
-            g.apply_all(*arrays)
-            return
         key = (g, tuple(g.params.items()), b"".join(a.tobytes() for a in arrays))
         memo = self._genome_memo
         if (memo is not None and memo[0][0] is g and memo[0][1] == key[1]

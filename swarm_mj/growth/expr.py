@@ -18,11 +18,9 @@ Every expression is statically typed: ``int`` (integers, parameters, gradients),
 ``open``, ``busy``, ``closed``). States are compared with ``==``/``!=``/``in`` only.
 Integer division and modulo are floor operations as in Python; ``a // 0`` and ``a % 0`` are 0.
 
-The parser builds the nodes of :mod:`.expr_nodes`, each of which evaluates either on one
-agent (:meth:`~swarm_mj.growth.expr_nodes.Node.scalar`, env values are Python ints) or on
-all agents at once (:meth:`~swarm_mj.growth.expr_nodes.Node.vector`, env values are
-``(N,)`` int64 arrays or ints); both give the same values. No ``eval``/``exec`` is used
-anywhere.
+The parser builds the nodes of :mod:`.expr_nodes`, which evaluate on all agents at once
+(:meth:`~swarm_mj.growth.expr_nodes.Node.vector`, env values are ``(N,)`` int64 arrays or
+ints). No ``eval``/``exec`` is used anywhere.
 """
 
 from __future__ import annotations

@@ -1,12 +1,11 @@
 """The nodes of a parsed genome expression (:mod:`swarm_mj.growth.expr` builds them) and
-their two evaluators.
+their evaluator.
 
 Every node has a static ``type``: ``int`` (:data:`INT`), ``bool`` (:data:`BOOL`) or
-``state`` (:data:`STATE`, a port state code). Each node evaluates either on one agent
-(:meth:`Node.scalar`, env values are Python ints) or on all agents at once
-(:meth:`Node.vector`, env values are ``(N,)`` int64 arrays or ints); both give the same
-values. Integer division and modulo are floor operations as in Python; ``a // 0`` and
-``a % 0`` are 0.
+``state`` (:data:`STATE`, a port state code). A node evaluates on all agents at once
+(:meth:`Node.vector`, env values are ``(N,)`` int64 arrays or ints; on an env of ints only,
+one agent, it gives numpy scalars). Arithmetic is int64. Integer division and modulo are
+floor operations as in Python; ``a // 0`` and ``a % 0`` are 0.
 """
 
 from __future__ import annotations
@@ -17,14 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 
 INT, BOOL, STATE = "int", "bool", "state"
-
-
-def _floordiv(a, b):
-    return 0 if b == 0 else a // b
-
-
-def _mod(a, b):
-    return 0 if b == 0 else a % b
 
 
 def _vfloordiv(a, b):
@@ -39,12 +30,6 @@ def _vmod(a, b):
     return np.where(b == 0, 0, np.mod(a, safe))
 
 
-_SCALAR_OPS = {
-    "+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b,
-    "//": _floordiv, "%": _mod,
-    "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
-}
 _VECTOR_OPS = {
     "+": np.add, "-": np.subtract, "*": np.multiply, "//": _vfloordiv, "%": _vmod,
     "==": np.equal, "!=": np.not_equal, "<": np.less, "<=": np.less_equal,
@@ -56,9 +41,6 @@ class Node:
     """An expression node; ``type`` is ``int``, ``bool`` or ``state``."""
 
     type: str
-
-    def scalar(self, env: Mapping[str, int]):
-        raise NotImplementedError
 
     def vector(self, env: Mapping[str, object]):
         raise NotImplementedError
@@ -72,9 +54,6 @@ class Const(Node):
     value: int
     type: str
 
-    def scalar(self, env):
-        return bool(self.value) if self.type == BOOL else self.value
-
     def vector(self, env):
         return bool(self.value) if self.type == BOOL else self.value
 
@@ -83,9 +62,6 @@ class Const(Node):
 class Var(Node):
     name: str
     type: str
-
-    def scalar(self, env):
-        return env[self.name]
 
     def vector(self, env):
         return env[self.name]
@@ -99,9 +75,6 @@ class Neg(Node):
     arg: Node
     type: str = INT
 
-    def scalar(self, env):
-        return -self.arg.scalar(env)
-
     def vector(self, env):
         return np.negative(self.arg.vector(env))
 
@@ -113,9 +86,6 @@ class Neg(Node):
 class Not(Node):
     arg: Node
     type: str = BOOL
-
-    def scalar(self, env):
-        return not self.arg.scalar(env)
 
     def vector(self, env):
         return np.logical_not(self.arg.vector(env))
@@ -131,9 +101,6 @@ class BinOp(Node):
     right: Node
     type: str
 
-    def scalar(self, env):
-        return _SCALAR_OPS[self.op](self.left.scalar(env), self.right.scalar(env))
-
     def vector(self, env):
         return _VECTOR_OPS[self.op](self.left.vector(env), self.right.vector(env))
 
@@ -146,11 +113,6 @@ class BoolOp(Node):
     op: str  # "and" | "or"
     args: list[Node]
     type: str = BOOL
-
-    def scalar(self, env):
-        if self.op == "and":
-            return all(a.scalar(env) for a in self.args)
-        return any(a.scalar(env) for a in self.args)
 
     def vector(self, env):
         fn = np.logical_and if self.op == "and" else np.logical_or
@@ -170,11 +132,6 @@ class Member(Node):
     negate: bool
     type: str = BOOL
 
-    def scalar(self, env):
-        v = self.arg.scalar(env)
-        hit = any(v == it.scalar(env) for it in self.items)
-        return not hit if self.negate else hit
-
     def vector(self, env):
         v = self.arg.vector(env)
         hit = np.zeros(np.shape(v), dtype=bool)
@@ -192,9 +149,6 @@ class Ternary(Node):
     then: Node
     other: Node
     type: str
-
-    def scalar(self, env):
-        return self.then.scalar(env) if self.cond.scalar(env) else self.other.scalar(env)
 
     def vector(self, env):
         return np.where(self.cond.vector(env), self.then.vector(env), self.other.vector(env))

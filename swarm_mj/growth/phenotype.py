@@ -117,7 +117,7 @@ def target_structure(genome: Genome, max_nodes: int = MAX_TARGET_NODES) -> Targe
     def settle(k: int) -> None:
         for _ in range(_MAX_SETTLE):
             before = (grads[k].copy(), ins[k].copy(), outs[k].copy())
-            genome.apply_agent(grads[k], ins[k], outs[k])
+            genome.apply_all(grads[k][None], ins[k][None], outs[k][None])  # one agent
             if parent[k] >= 0:
                 grads[k][port[k]] = _child_grad(int(grads[parent[k]][port[k]]))
             if all(np.array_equal(a, b) for a, b in zip(before, (grads[k], ins[k], outs[k]),

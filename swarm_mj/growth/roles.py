@@ -17,8 +17,8 @@ condition holds on its own state (gradients, ports, parameters -- the names of a
 they are read by the motion controller (``swarm_mj.controller.locomotion``) and shown in
 the outputs. Role codes: 0 = no role, k + 1 = ``role_names[k]``.
 
-Two equivalent evaluators: :func:`role_of_agent` (one agent, its own state only: the
-reference) and :func:`assign_roles` (numpy, all agents at once); a test checks they agree.
+:func:`assign_roles` evaluates the roles of all agents at once (numpy); each agent's code
+depends on its own row only.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import numpy as np
 from swarm_mj.errors import UserError
 from swarm_mj.growth.expr import parse_condition
 from swarm_mj.growth.expr_nodes import Node
-from swarm_mj.growth.ports import agent_names, gradient_name, port_names
+from swarm_mj.growth.ports import gradient_name, port_names
 
 #: Role code of an agent that meets no role's condition.
 NO_ROLE = 0
@@ -91,16 +91,6 @@ def parse_roles(data: object, types: Mapping[str, str], src: str
             names.append(name)
         rules.append(RoleRule(name, cond, when, names.index(name) + 1))
     return tuple(rules), tuple(names)
-
-
-def role_of_agent(genome, grad: np.ndarray, in_state: np.ndarray,
-                  out_state: np.ndarray) -> int:
-    """The role code of ONE agent from its own rows ``(P,)`` (the reference)."""
-    env = agent_names(genome, grad, in_state, out_state)
-    for rule in genome.roles:
-        if rule.when.scalar(env):
-            return rule.code
-    return NO_ROLE
 
 
 def assign_roles(genome, grad: np.ndarray, in_state: np.ndarray,

@@ -109,9 +109,10 @@ def test_lossy_complete_graph_still_matches(name, params):
 
 @pytest.mark.parametrize(("name", "repair"), [("creature", 0), ("chain", 6)])
 def test_memo_of_the_genome_gives_identical_runs(name, repair, monkeypatch):
-    """A step whose agent states are those of the last genome call reuses its output
-    (``memo_genome``): the same run, state for state, as evaluating every step, with a
-    changing graph, a lossy medium and (chain) self-repair dissolving agents."""
+    """A step whose agent states are those of the last genome call reuses its output:
+    the same run, state for state, as one whose memo is emptied before every step (every
+    step evaluates), with a changing graph, a lossy medium and (chain) self-repair
+    dissolving agents."""
     genome = load_genome(name)
     calls = [0]
     apply_all = type(genome).apply_all
@@ -128,10 +129,11 @@ def test_memo_of_the_genome_gives_identical_runs(name, repair, monkeypatch):
     for memo in (True, False):
         medium = Medium(np.random.default_rng(5), loss=0.2, latency=(0, 1), duplicate=0.1)
         gr = Growth(genome, 40, medium, repair_timeout=repair)
-        gr.memo_genome = memo
         calls[0] = 0
         states = []
         for k in range(150):
+            if not memo:
+                gr._genome_memo = None
             if repair and k == 60:
                 gr.silent[np.flatnonzero(gr.in_structure())[1:3]] = True  # two fall silent
             gr.step(graphs[k % 7] if k % 20 < 10 else graphs[0])

@@ -26,8 +26,22 @@ ENV = {"x_g": 3, "y_g": -1, "xN": 5, "X_in": OPEN, "X_out": BUSY}
 ])
 def test_int_expressions(text, value):
     node = parse_expression(text, TYPES, INT)
-    assert node.scalar(ENV) == value
     assert int(node.vector(ENV)) == value
+
+
+def test_expressions_on_all_agents_at_once():
+    """(N,) env values give (N,) results, element by element the values worked by hand
+    (floor division and modulo as in Python, 0 for a zero divisor)."""
+    import numpy as np
+    env = {**ENV, "x_g": np.array([7, -7, 5, 3]), "y_g": np.array([2, 2, 0, -2])}
+    cases = [("x_g // y_g", [3, -4, 0, -2]), ("x_g % y_g", [1, 1, 0, -1]),
+             ("x_g if y_g > 0 else xN", [7, -7, 5, 5]), ("-x_g * y_g + 1", [-13, 15, 1, 7])]
+    for text, values in cases:
+        assert parse_expression(text, TYPES, INT).vector(env).tolist() == values, text
+    hit = parse_expression("x_g in {3, 5} or not y_g != 2", TYPES, BOOL).vector(env)
+    assert hit.tolist() == [True, True, True, True]
+    hit = parse_expression("x_g not in {3, 5} and X_in == open", TYPES, BOOL).vector(env)
+    assert hit.tolist() == [True, True, False, False]
 
 
 @pytest.mark.parametrize("text,value", [
@@ -38,7 +52,6 @@ def test_int_expressions(text, value):
 ])
 def test_bool_expressions(text, value):
     node = parse_expression(text, TYPES, BOOL)
-    assert node.scalar(ENV) is value or node.scalar(ENV) == value
     assert bool(node.vector(ENV)) == value
 
 
@@ -59,14 +72,14 @@ def test_errors(text, found):
 def test_actions():
     targets = {"x_g": "gradient", "X_out": "port", "X_in": "port"}
     act = parse_action("X_out := open if x_g < xN - 1 else closed", TYPES, targets)
-    assert act.kind == "port" and act.target == "X_out" and act.value.scalar(ENV) == OPEN
+    assert act.kind == "port" and act.target == "X_out" and act.value.vector(ENV) == OPEN
     act = parse_action("x_g := x_g + 1", TYPES, targets)
-    assert act.kind == "gradient" and act.value.scalar(ENV) == 4
+    assert act.kind == "gradient" and act.value.vector(ENV) == 4
     for bad in ("xN := 3", "X_out = open", "X_out :=", "X_out := 1", "x_g := closed",
                 "X_out := busy", "X_out := open extra"):
         with pytest.raises(ExprError):
             parse_action(bad, TYPES, targets)
-    assert parse_action("X_in := X_out", TYPES, targets).value.scalar(ENV) == BUSY
+    assert parse_action("X_in := X_out", TYPES, targets).value.vector(ENV) == BUSY
     assert CLOSED == 2
 
 

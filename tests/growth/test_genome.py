@@ -213,16 +213,50 @@ do = ["Y_out := open if X_in == open and (y_g // 0 == 0) else Y_out"]
 """
 
 
+def _expr_genome(tmp_path_factory):
+    path = tmp_path_factory.mktemp("g") / "expr.toml"
+    path.write_text(EXPR_GENOME)
+    return load_genome(path)
+
+
+def test_rules_on_agents_worked_by_hand(tmp_path_factory):
+    """EXPR_GENOME (a = 3, b = -2) on four agents, each rule worked by hand in order:
+    floor division by a negative, division by zero, busy ports left as they are."""
+    g = _expr_genome(tmp_path_factory)
+    o, b, c = OPEN, BUSY, CLOSED
+    #          x_g, y_g  X_in, Y_in  X_out, Y_out
+    rows = [((0, 1), (o, o), (c, o)),   # rules 1, 2, 3: y_g 2 // 3 % 5 = 0, x_g + 1
+            ((5, -3), (b, b), (o, c)),  # rule 1 only: y_g 17 // -1 % 5 = 3 -> X_out open
+            ((2, -2), (o, o), (b, b)),  # rule 1: y_g 8 // 0 % 5 = 0; busy outs stay busy
+            ((-1, 0), (c, o), (c, o))]  # rule 2 only: Y_in := X_out (closed), x_g -1 -> 0
+    want = [((1, 0), (o, c), (c, o)),
+            ((5, 3), (b, b), (o, c)),
+            ((2, 0), (o, o), (b, b)),
+            ((0, 0), (c, c), (c, o))]
+    arrays = [np.array([r[k] for r in rows], dtype=dt)
+              for k, dt in enumerate((np.int32, np.int8, np.int8))]
+    g.apply_all(*arrays)
+    got = [tuple(tuple(a[i].tolist()) for a in arrays) for i in range(len(rows))]
+    assert got == want
+
+
+def test_gradients_wrap_to_int32(tmp_path):
+    path = write(tmp_path, GOOD.replace('do = ["X_out := open if x_g < xN - 1 else closed"]',
+                                        'do = ["x_g := x_g + 1", "y_g := y_g * 65536"]'))
+    g = load_genome(path)
+    grad = np.array([[2**31 - 1, 2**16], [0, -(2**15)]], dtype=np.int32)
+    z = np.zeros((2, 2), dtype=np.int8)
+    g.apply_all(grad, z, z.copy())
+    assert grad.tolist() == [[-(2**31), 0], [1, -(2**31)]]
+
+
 @settings(max_examples=40, deadline=None)
 @given(n=st.integers(1, 30), seed=st.integers(0, 2**32 - 1),
        which=st.sampled_from(["chain", "creature", "expr"]))
-def test_per_agent_and_vectorised_evaluators_agree(tmp_path_factory, n, seed, which):
-    if which == "expr":
-        path = tmp_path_factory.mktemp("g") / "expr.toml"
-        path.write_text(EXPR_GENOME)
-        genome = load_genome(path)
-    else:
-        genome = load_genome(which)
+def test_each_agent_reads_only_its_own_row(tmp_path_factory, n, seed, which):
+    """Locality: all agents at once = each agent alone, as a one-row slice (the phenotype
+    applies the genome so); busy ports never change."""
+    genome = _expr_genome(tmp_path_factory) if which == "expr" else load_genome(which)
     rng = np.random.default_rng(seed)
     p = genome.n_ports
     grad = rng.integers(-1, 7, size=(n, p)).astype(np.int32)
@@ -230,11 +264,10 @@ def test_per_agent_and_vectorised_evaluators_agree(tmp_path_factory, n, seed, wh
     outs = rng.choice([OPEN, BUSY, CLOSED], size=(n, p)).astype(np.int8)
     vec = (grad.copy(), ins.copy(), outs.copy())
     genome.apply_all(*vec)
-    ref = (grad.copy(), ins.copy(), outs.copy())
+    one = (grad.copy(), ins.copy(), outs.copy())
     for i in range(n):
-        genome.apply_agent(ref[0][i], ref[1][i], ref[2][i])
-    for a, b in zip(vec, ref, strict=True):
+        genome.apply_all(one[0][i][None], one[1][i][None], one[2][i][None])
+    for a, b in zip(vec, one, strict=True):
         assert np.array_equal(a, b)
-    # busy ports never change
     assert np.array_equal(vec[1][ins == BUSY], ins[ins == BUSY])
     assert np.array_equal(vec[2][outs == BUSY], outs[outs == BUSY])

@@ -1,5 +1,5 @@
-"""Roles: the first [[role]] whose condition holds on an agent's own state names it; the
-bulk evaluator equals the per-agent reference; bad role tables are one-line errors."""
+"""Roles: the first [[role]] whose condition holds on an agent's own state names it; bad
+role tables are one-line errors."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ import pytest
 from swarm_mj.errors import UserError
 from swarm_mj.growth import load_genome
 from swarm_mj.growth.genome import compile_genome
-from swarm_mj.growth.roles import NO_ROLE, assign_roles, role_code, role_of_agent
+from swarm_mj.growth.roles import NO_ROLE, assign_roles, role_code
 
 BASE = {
     "genome": {"name": "t", "ports": ["X", "Y"]},
@@ -48,21 +48,19 @@ def test_pushing_creature_makes_the_middle_of_the_body_its_pusher():
     assert np.flatnonzero(assign_roles(g7, grad7, z7, z7) == pusher).tolist() == [3]
 
 
-def test_first_matching_role_wins_and_bulk_equals_reference():
+def test_first_matching_role_wins():
     g = genome([{"name": "end", "when": "x_g == xN - 1 or x_g == 0"},
                 {"name": "body", "when": "x_g >= 0"},
                 {"name": "open", "when": "Y_out == open"},
                 {"name": "body", "when": "y_g > 1"}])
     assert g.role_names == ("end", "body", "open")
-    rng = np.random.default_rng(1)
-    grad = rng.integers(-1, 6, (200, 2))
-    ins = rng.integers(0, 3, (200, 2)).astype(np.int8)
-    outs = rng.integers(0, 3, (200, 2)).astype(np.int8)
-    bulk = assign_roles(g, grad, ins, outs)
-    ref = [role_of_agent(g, grad[i], ins[i], outs[i]) for i in range(200)]
-    assert bulk.tolist() == ref
-    assert set(bulk.tolist()) == {0, 1, 2, 3}
-    assert np.all(bulk[(grad[:, 0] == 0) | (grad[:, 0] == 4)] == 1)
+    end, body, opn = 1, 2, 3
+    # x_g, y_g; Y_out (column 1 of outs): open = 0, closed = 2
+    grad = np.array([[0, 5], [4, 0], [2, 3], [-1, 0], [-1, 2], [-1, 1], [4, 3]])
+    outs = np.array([[0, 0], [0, 0], [0, 0], [0, 0], [0, 2], [0, 2], [0, 2]], dtype=np.int8)
+    ins = np.zeros_like(outs)
+    assert assign_roles(g, grad, ins, outs).tolist() == [end, end, body, opn, body, NO_ROLE,
+                                                         end]
 
 
 def test_a_genome_without_roles_gives_no_role():
