@@ -1,7 +1,8 @@
-"""Plane geometry the growth core needs (no MuJoCo): whether two segments cross.
+"""Plane geometry the growth core needs (no MuJoCo): turns, whether two segments cross.
 
-Used by the recruiters' no-crossing rule (:mod:`swarm_mj.growth.recruit_order`) and by the
-trial's shape figures (:mod:`swarm_mj.sim.shape`). Points are (..., 2) arrays, m.
+Used by the Delaunay cache (:mod:`swarm_mj.growth.retriangulate`), the recruiters'
+no-crossing rule (:mod:`swarm_mj.growth.recruit_order`) and the trial's shape figures
+(:mod:`swarm_mj.sim.shape`). Points are (..., 2) arrays, m.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def _orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+def turn(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     """Sign of the turn a -> b -> c for (..., 2) points (broadcast): +1 left, -1 right,
     0 collinear."""
     cross = ((b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
@@ -23,5 +24,5 @@ def segments_cross(p1: np.ndarray, p2: np.ndarray, q1: np.ndarray,
     (broadcast): each one's ends strictly on opposite sides of the other's line (touching
     or collinear overlaps do not count). Bool array of the broadcast shape less its last
     axis."""
-    return ((_orient(p1, p2, q1) * _orient(p1, p2, q2) < 0)
-            & (_orient(q1, q2, p1) * _orient(q1, q2, p2) < 0))
+    return ((turn(p1, p2, q1) * turn(p1, p2, q2) < 0)
+            & (turn(q1, q2, p1) * turn(q1, q2, p2) < 0))

@@ -45,6 +45,7 @@ from __future__ import annotations
 import numpy as np
 
 import swarm_mj.growth.delaunay_kernels as delaunay_kernels
+from swarm_mj.growth.geometry import turn
 
 #: Relative safety margin of every geometric test (Qhull's rounding is ~1e-15 S).
 _TOL = 1e-11
@@ -55,12 +56,6 @@ _SPLITS = 4
 
 _NEXT = np.array([1, 2, 0])
 _PREV = np.array([2, 0, 1])
-
-
-def _orient(pa, pb, pc):
-    """Twice the signed area of triangles (pa, pb, pc), each (K, 2): > 0 counter-clockwise."""
-    return ((pb[:, 0] - pa[:, 0]) * (pc[:, 1] - pa[:, 1])
-            - (pb[:, 1] - pa[:, 1]) * (pc[:, 0] - pa[:, 0]))
 
 
 class DelaunayCache:
@@ -96,8 +91,7 @@ class DelaunayCache:
         n = len(points)
         tri = np.array(simplices, dtype=np.int64)
         nbr = np.array(neighbors, dtype=np.int64)
-        o = _orient(points[tri[:, 0]], points[tri[:, 1]], points[tri[:, 2]])
-        flip = o < 0
+        flip = turn(points[tri[:, 0]], points[tri[:, 1]], points[tri[:, 2]]) < 0
         tri[flip] = tri[flip][:, [0, 2, 1]]
         nbr[flip] = nbr[flip][:, [0, 2, 1]]
         t0 = len(tri)
