@@ -67,7 +67,7 @@ def parse_closing(spec: object, ports: tuple[str, ...], types: Mapping[str, str]
 
 
 def agent_env(genome, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray,
-              peer: int) -> dict[str, int]:
+              peer: int) -> dict[str, object]:
     """The names of one agent's acceptance condition: parameters, its gradients and port
     states (rows of shape ``(P,)``), and ``peer``."""
     env = agent_names(genome, grad, in_state, out_state)

@@ -17,7 +17,7 @@ import numpy as np
 
 from swarm_mj.growth.expr import Action
 from swarm_mj.growth.expr_nodes import Node
-from swarm_mj.growth.ports import BUSY, gradient_name, port_names
+from swarm_mj.growth.ports import BUSY, agent_names, gradient_name, port_names
 from swarm_mj.growth.roles import RoleRule
 
 
@@ -89,12 +89,7 @@ class Genome:
         Gradients wrap to int32.
         """
         n = grad.shape[0]
-        env: dict[str, object] = dict(self.params)
-        for k, t in enumerate(self.port_names):
-            env[gradient_name(t)] = grad[:, k].astype(np.int64)
-            pin, pout = port_names(t)
-            env[pin] = in_state[:, k].astype(np.int64)
-            env[pout] = out_state[:, k].astype(np.int64)
+        env = agent_names(self, grad, in_state, out_state)
         for rule in self.rules:
             mask = np.broadcast_to(np.asarray(rule.when.vector(env), dtype=bool), (n,))
             if not mask.any():

@@ -7,6 +7,8 @@ shape ``(N, P)`` (N agents, P port types, in the genome's port order).
 
 from __future__ import annotations
 
+import numpy as np
+
 #: Port state codes.
 OPEN, BUSY, CLOSED = 0, 1, 2
 #: Names of the port state codes, indexable by code.
@@ -32,14 +34,15 @@ def port_names(port_type: str) -> tuple[str, str]:
     return f"{port_type}_in", f"{port_type}_out"
 
 
-def agent_names(genome, grad, in_state, out_state) -> dict[str, int]:
-    """The names one agent's expressions can read, with their values: the genome's
-    parameters, and per port type its gradient and its two port states (the agent's rows
-    ``grad``, ``in_state``, ``out_state``, each of shape ``(P,)``)."""
-    env: dict[str, int] = dict(genome.params)
+def agent_names(genome, grad, in_state, out_state) -> dict[str, object]:
+    """The names the agents' expressions can read, with their values: the genome's
+    parameters (ints), and per port type its gradient and its two port states, int64 --
+    ``(N,)`` arrays from ``(N, P)`` state arrays, or one agent's numpy scalars from its
+    ``(P,)`` rows."""
+    env: dict[str, object] = dict(genome.params)
     for k, t in enumerate(genome.port_names):
-        env[gradient_name(t)] = int(grad[k])
+        env[gradient_name(t)] = grad[..., k].astype(np.int64)
         pin, pout = port_names(t)
-        env[pin] = int(in_state[k])
-        env[pout] = int(out_state[k])
+        env[pin] = in_state[..., k].astype(np.int64)
+        env[pout] = out_state[..., k].astype(np.int64)
     return env

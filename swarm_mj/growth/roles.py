@@ -32,7 +32,7 @@ import numpy as np
 from swarm_mj.errors import UserError
 from swarm_mj.growth.expr import parse_condition
 from swarm_mj.growth.expr_nodes import Node
-from swarm_mj.growth.ports import gradient_name, port_names
+from swarm_mj.growth.ports import agent_names
 
 #: Role code of an agent that meets no role's condition.
 NO_ROLE = 0
@@ -100,12 +100,7 @@ def assign_roles(genome, grad: np.ndarray, in_state: np.ndarray,
     out = np.zeros(n, dtype=np.int8)
     if not genome.roles:
         return out
-    env: dict[str, object] = dict(genome.params)
-    for k, t in enumerate(genome.port_names):
-        env[gradient_name(t)] = grad[:, k].astype(np.int64)
-        pin, pout = port_names(t)
-        env[pin] = in_state[:, k].astype(np.int64)
-        env[pout] = out_state[:, k].astype(np.int64)
+    env = agent_names(genome, grad, in_state, out_state)
     free = np.ones(n, dtype=bool)
     for rule in genome.roles:
         hit = np.broadcast_to(np.asarray(rule.when.vector(env), dtype=bool), (n,)) & free
