@@ -67,7 +67,7 @@ def parse_closing(spec: object, ports: tuple[str, ...], types: Mapping[str, str]
 
 
 def agent_env(genome, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray,
-              peer: int) -> dict[str, int]:
+              peer: int) -> dict[str, object]:
     """The names of one agent's acceptance condition: parameters, its gradients and port
     states (rows of shape ``(P,)``), and ``peer``."""
     env = agent_names(genome, grad, in_state, out_state)
@@ -113,7 +113,7 @@ class ClosingPorts:
         if not in_structure:
             return False
         cond = self.genome.closing[port]
-        return bool(cond.scalar(agent_env(self.genome, grad, in_state, out_state, peer)))
+        return bool(cond.vector(agent_env(self.genome, grad, in_state, out_state, peer)))
 
     def open_pair(self, graph, grad: np.ndarray, in_state: np.ndarray, out_state: np.ndarray,
                   in_structure: np.ndarray, linked) -> bool:
@@ -152,7 +152,7 @@ def closing_candidates(genome, grads: list[np.ndarray], ins: list[np.ndarray],
                 if i == j or frozenset((i, j)) in linked:
                     continue
                 env = agent_env(genome, grads[i], ins[i], outs[i], int(grads[j][p]))
-                if cond.scalar(env):
+                if cond.vector(env):
                     rows.append((j, i, p))
     return rows
 

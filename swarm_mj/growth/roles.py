@@ -17,8 +17,8 @@ condition holds on its own state (gradients, ports, parameters -- the names of a
 they are read by the motion controller (``swarm_mj.controller.locomotion``) and shown in
 the outputs. Role codes: 0 = no role, k + 1 = ``role_names[k]``.
 
-Two equivalent evaluators: :func:`role_of_agent` (one agent, its own state only: the
-reference) and :func:`assign_roles` (numpy, all agents at once); a test checks they agree.
+:func:`assign_roles` evaluates the roles of all agents at once (numpy); each agent's code
+depends on its own row only.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import numpy as np
 from swarm_mj.errors import UserError
 from swarm_mj.growth.expr import parse_condition
 from swarm_mj.growth.expr_nodes import Node
-from swarm_mj.growth.ports import agent_names, gradient_name, port_names
+from swarm_mj.growth.ports import agent_names
 
 #: Role code of an agent that meets no role's condition.
 NO_ROLE = 0
@@ -93,16 +93,6 @@ def parse_roles(data: object, types: Mapping[str, str], src: str
     return tuple(rules), tuple(names)
 
 
-def role_of_agent(genome, grad: np.ndarray, in_state: np.ndarray,
-                  out_state: np.ndarray) -> int:
-    """The role code of ONE agent from its own rows ``(P,)`` (the reference)."""
-    env = agent_names(genome, grad, in_state, out_state)
-    for rule in genome.roles:
-        if rule.when.scalar(env):
-            return rule.code
-    return NO_ROLE
-
-
 def assign_roles(genome, grad: np.ndarray, in_state: np.ndarray,
                  out_state: np.ndarray) -> np.ndarray:
     """(N,) int8 role codes of all agents from their ``(N, P)`` state arrays."""
@@ -110,12 +100,7 @@ def assign_roles(genome, grad: np.ndarray, in_state: np.ndarray,
     out = np.zeros(n, dtype=np.int8)
     if not genome.roles:
         return out
-    env: dict[str, object] = dict(genome.params)
-    for k, t in enumerate(genome.port_names):
-        env[gradient_name(t)] = grad[:, k].astype(np.int64)
-        pin, pout = port_names(t)
-        env[pin] = in_state[:, k].astype(np.int64)
-        env[pout] = out_state[:, k].astype(np.int64)
+    env = agent_names(genome, grad, in_state, out_state)
     free = np.ones(n, dtype=bool)
     for rule in genome.roles:
         hit = np.broadcast_to(np.asarray(rule.when.vector(env), dtype=bool), (n,)) & free
