@@ -12,7 +12,8 @@ none of them: it uses this module instead.
   :func:`log`, :func:`power`: numpy ufuncs (broadcasting, ``out=``, scalars) compiled by
   numba, each element one call of the C library's function (glibc's libm, as numba's
   ``math.*`` and Python's ``math`` module call it): the same values as ``math.sin`` etc.
-  On an AVX2-only CPU they are also numpy's values bit for bit.
+  On an AVX2-only CPU they are also numpy's values bit for bit. Each is built (from numba's
+  on-disk cache) on its first use, so a run pays only for the ones it calls.
 - :func:`dot`: the dot product over the last axis, as explicit multiplies and adds in index
   order (no BLAS); :func:`matvec` of a (..., K) array and a (K,) vector likewise.
 - :func:`wrap_angle`: an angle wrapped to (-pi, pi], as ``np.angle(np.exp(1j * a))`` gives.
@@ -39,44 +40,81 @@ SVML = bool(numba.config.USING_SVML)
 _ONE = ["float64(float64)"]
 _TWO = ["float64(float64, float64)"]
 
+#: The ufuncs' Python bodies and signatures by name, compiled on first use (see
+#: :func:`__getattr__`): each compiled ufunc costs about 80 ms to build even from numba's
+#: cache (its loop wrapper is compiled anew), and a run calls three of the eight.
+_LAZY: dict[str, tuple] = {}
 
-@numba.vectorize(_ONE, cache=True)
+
+def _ufunc(signatures):
+    """Register the decorated scalar function as a lazily built ufunc of ``signatures``."""
+    def register(py_func):
+        _LAZY[py_func.__name__] = (py_func, signatures)
+        return py_func
+    return register
+
+
+def _build(name: str):
+    """The ufunc ``name``, compiled (from numba's on-disk cache) on the first call."""
+    ufunc = globals().get(name)
+    if isinstance(ufunc, np.ufunc):
+        return ufunc
+    py_func, signatures = _LAZY[name]
+    ufunc = numba.vectorize(signatures, cache=True)(py_func)
+    globals()[name] = ufunc
+    return ufunc
+
+
+def build_all() -> None:
+    """Build every ufunc now (``python -m swarm_mj.precompile`` fills numba's cache)."""
+    for name in _LAZY:
+        _build(name)
+
+
+def __getattr__(name: str):
+    """``fpmath.sin`` etc.: the ufunc, built on first access (PEP 562)."""
+    if name in _LAZY:
+        return _build(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+@_ufunc(_ONE)
 def sin(x):
     """sin(x), x rad; the C library's value."""
     return math.sin(x)
 
 
-@numba.vectorize(_ONE, cache=True)
+@_ufunc(_ONE)
 def cos(x):
     """cos(x), x rad; the C library's value."""
     return math.cos(x)
 
 
-@numba.vectorize(_ONE, cache=True)
+@_ufunc(_ONE)
 def tan(x):
     """tan(x), x rad; the C library's value."""
     return math.tan(x)
 
 
-@numba.vectorize(_ONE, cache=True)
+@_ufunc(_ONE)
 def arctan(x):
     """atan(x) rad in [-pi/2, pi/2]; the C library's value."""
     return math.atan(x)
 
 
-@numba.vectorize(_TWO, cache=True)
+@_ufunc(_TWO)
 def arctan2(y, x):
     """atan2(y, x) rad in [-pi, pi]; the C library's value."""
     return math.atan2(y, x)
 
 
-@numba.vectorize(_ONE, cache=True)
+@_ufunc(_ONE)
 def exp(x):
     """e**x; the C library's value (inf on overflow)."""
     return math.exp(x) if x < 709.8 else math.inf
 
 
-@numba.vectorize(_ONE, cache=True)
+@_ufunc(_ONE)
 def log(x):
     """ln(x); the C library's value (-inf at 0, nan below)."""
     if x > 0.0:
@@ -84,16 +122,21 @@ def log(x):
     return -math.inf if x == 0.0 else math.nan
 
 
-@numba.vectorize(_TWO, cache=True)
+@_ufunc(_TWO)
 def power(x, y):
     """x**y; the C library's ``pow``."""
     return math.pow(x, y)
 
 
+for _name in _LAZY:  # the names resolve through __getattr__ until first use
+    del globals()[_name]
+del _name
+
+
 def wrap_angle(a):
     """``a`` (any shape, rad) wrapped to (-pi, pi]: ``atan2(sin a, cos a)``, the value of
     ``np.angle(np.exp(1j * a))``."""
-    return arctan2(sin(a), cos(a))
+    return _build("arctan2")(_build("sin")(a), _build("cos")(a))
 
 
 def dot(a, b):

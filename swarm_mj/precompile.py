@@ -15,10 +15,12 @@ import time
 def compile_all() -> float:
     """Tick the trials that reach every kernel; the seconds it took."""
     t0 = time.perf_counter()
-    from swarm_mj import fpmath  # noqa: F401  (its ufuncs compile on import)
+    from swarm_mj import fpmath
     from swarm_mj.commands.bench import model_trial
     from swarm_mj.config import load_experiment
     from swarm_mj.sim import Trial
+
+    fpmath.build_all()  # its ufuncs are built on first use: build (and cache) all eight
 
     trials = [model_trial(300, overrides=("world.fidelity=planar",))[0],
               model_trial(20, overrides=("world.fidelity=wheeled",))[0],
