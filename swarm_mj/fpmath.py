@@ -9,11 +9,13 @@ simulation path (``swarm_mj`` outside ``observe``, ``campaign`` and ``commands``
 none of them: it uses this module instead.
 
 - :func:`sin`, :func:`cos`, :func:`tan`, :func:`arctan`, :func:`arctan2`, :func:`exp`,
-  :func:`log`, :func:`power`: numpy ufuncs (broadcasting, ``out=``, scalars) compiled by
-  numba, each element one call of the C library's function (glibc's libm, as numba's
+  :func:`log`, :func:`power`: element-wise like numpy's ufuncs (broadcasting, ``out=``,
+  a numpy float64 scalar for scalars) over loops compiled by numba (cached njit loops, not
+  ``numba.vectorize`` ufuncs, whose loop wrappers are compiled anew in every process, about
+  80 ms each), each element one call of the C library's function (glibc's libm, as numba's
   ``math.*`` and Python's ``math`` module call it): the same values as ``math.sin`` etc.
-  On an AVX2-only CPU they are also numpy's values bit for bit. Each is built (from numba's
-  on-disk cache) on its first use, so a run pays only for the ones it calls.
+  On an AVX2-only CPU they are also numpy's values bit for bit. Unlike the ufuncs they
+  raise no numpy floating-point warnings (``sin(inf)`` is nan, silently).
 - :func:`dot`: the dot product over the last axis, as explicit multiplies and adds in index
   order (no BLAS); :func:`matvec` of a (..., K) array and a (K,) vector likewise.
 - :func:`wrap_angle`: an angle wrapped to (-pi, pi], as ``np.angle(np.exp(1j * a))`` gives.
@@ -37,106 +39,144 @@ import numpy as np
 #: Whether numba vectorises math with Intel's SVML here (results then depend on the CPU).
 SVML = bool(numba.config.USING_SVML)
 
-_ONE = ["float64(float64)"]
-_TWO = ["float64(float64, float64)"]
-
-#: The ufuncs' Python bodies and signatures by name, compiled on first use (see
-#: :func:`__getattr__`): each compiled ufunc costs about 80 ms to build even from numba's
-#: cache (its loop wrapper is compiled anew), and a run calls three of the eight.
-_LAZY: dict[str, tuple] = {}
-
-
-def _ufunc(signatures):
-    """Register the decorated scalar function as a lazily built ufunc of ``signatures``."""
-    def register(py_func):
-        _LAZY[py_func.__name__] = (py_func, signatures)
-        return py_func
-    return register
+def _one(loop, x, out):
+    """``loop`` (a compiled loop over a flat float64 array) applied to ``x`` as a ufunc of
+    one argument is: float64 values of ``x``'s shape, a numpy scalar for a scalar, or
+    written into ``out``."""
+    a = np.asarray(x, dtype=np.float64)
+    r = np.empty(a.shape, dtype=np.float64)
+    loop(np.ascontiguousarray(a).reshape(-1), r.reshape(-1))
+    return _result(r, out)
 
 
-def _build(name: str):
-    """The ufunc ``name``, compiled (from numba's on-disk cache) on the first call."""
-    ufunc = globals().get(name)
-    if isinstance(ufunc, np.ufunc):
-        return ufunc
-    py_func, signatures = _LAZY[name]
-    ufunc = numba.vectorize(signatures, cache=True)(py_func)
-    globals()[name] = ufunc
-    return ufunc
+def _two(loop, x, y, out):
+    """``loop`` applied to ``x`` and ``y`` broadcast together, as :func:`_one`."""
+    a, b = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64))
+    r = np.empty(a.shape, dtype=np.float64)
+    loop(np.ascontiguousarray(a).reshape(-1), np.ascontiguousarray(b).reshape(-1),
+         r.reshape(-1))
+    return _result(r, out)
+
+
+def _result(r, out):
+    if out is not None:
+        out[...] = r
+        return out
+    return r if r.ndim else r[()]
+
+
+# The compiled loops: one call of the C library's function per element (numba lowers
+# ``math.*`` to it). Compiled njit loops rather than ``numba.vectorize`` ufuncs because a
+# ufunc's loop wrapper is compiled anew in every process, cache or not (about 80 ms each);
+# a cached njit loop loads in a few ms.
+
+@numba.njit(cache=True)
+def _sin_loop(x, out):
+    for i in range(x.size):
+        out[i] = math.sin(x[i])
+
+
+@numba.njit(cache=True)
+def _cos_loop(x, out):
+    for i in range(x.size):
+        out[i] = math.cos(x[i])
+
+
+@numba.njit(cache=True)
+def _tan_loop(x, out):
+    for i in range(x.size):
+        out[i] = math.tan(x[i])
+
+
+@numba.njit(cache=True)
+def _arctan_loop(x, out):
+    for i in range(x.size):
+        out[i] = math.atan(x[i])
+
+
+@numba.njit(cache=True)
+def _arctan2_loop(y, x, out):
+    for i in range(y.size):
+        out[i] = math.atan2(y[i], x[i])
+
+
+@numba.njit(cache=True)
+def _exp_loop(x, out):
+    for i in range(x.size):
+        out[i] = math.exp(x[i]) if x[i] < 709.8 else math.inf
+
+
+@numba.njit(cache=True)
+def _log_loop(x, out):
+    for i in range(x.size):
+        v = x[i]
+        if v > 0.0:
+            out[i] = math.log(v)
+        else:
+            out[i] = -math.inf if v == 0.0 else math.nan
+
+
+@numba.njit(cache=True)
+def _power_loop(x, y, out):
+    for i in range(x.size):
+        out[i] = math.pow(x[i], y[i])
+
+
+def sin(x, out=None):
+    """sin(x), x rad; the C library's value."""
+    return _one(_sin_loop, x, out)
+
+
+def cos(x, out=None):
+    """cos(x), x rad; the C library's value."""
+    return _one(_cos_loop, x, out)
+
+
+def tan(x, out=None):
+    """tan(x), x rad; the C library's value."""
+    return _one(_tan_loop, x, out)
+
+
+def arctan(x, out=None):
+    """atan(x) rad in [-pi/2, pi/2]; the C library's value."""
+    return _one(_arctan_loop, x, out)
+
+
+def arctan2(y, x, out=None):
+    """atan2(y, x) rad in [-pi, pi]; the C library's value."""
+    return _two(_arctan2_loop, y, x, out)
+
+
+def exp(x, out=None):
+    """e**x; the C library's value (inf on overflow)."""
+    return _one(_exp_loop, x, out)
+
+
+def log(x, out=None):
+    """ln(x); the C library's value (-inf at 0, nan below)."""
+    return _one(_log_loop, x, out)
+
+
+def power(x, y, out=None):
+    """x**y; the C library's ``pow``."""
+    return _two(_power_loop, x, y, out)
+
+
+#: The element-wise functions above, by name (``python -m swarm_mj.precompile`` calls each).
+ELEMENTWISE = {"sin": sin, "cos": cos, "tan": tan, "arctan": arctan, "arctan2": arctan2,
+               "exp": exp, "log": log, "power": power}
 
 
 def build_all() -> None:
-    """Build every ufunc now (``python -m swarm_mj.precompile`` fills numba's cache)."""
-    for name in _LAZY:
-        _build(name)
-
-
-def __getattr__(name: str):
-    """``fpmath.sin`` etc.: the ufunc, built on first access (PEP 562)."""
-    if name in _LAZY:
-        return _build(name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-@_ufunc(_ONE)
-def sin(x):
-    """sin(x), x rad; the C library's value."""
-    return math.sin(x)
-
-
-@_ufunc(_ONE)
-def cos(x):
-    """cos(x), x rad; the C library's value."""
-    return math.cos(x)
-
-
-@_ufunc(_ONE)
-def tan(x):
-    """tan(x), x rad; the C library's value."""
-    return math.tan(x)
-
-
-@_ufunc(_ONE)
-def arctan(x):
-    """atan(x) rad in [-pi/2, pi/2]; the C library's value."""
-    return math.atan(x)
-
-
-@_ufunc(_TWO)
-def arctan2(y, x):
-    """atan2(y, x) rad in [-pi, pi]; the C library's value."""
-    return math.atan2(y, x)
-
-
-@_ufunc(_ONE)
-def exp(x):
-    """e**x; the C library's value (inf on overflow)."""
-    return math.exp(x) if x < 709.8 else math.inf
-
-
-@_ufunc(_ONE)
-def log(x):
-    """ln(x); the C library's value (-inf at 0, nan below)."""
-    if x > 0.0:
-        return math.log(x)
-    return -math.inf if x == 0.0 else math.nan
-
-
-@_ufunc(_TWO)
-def power(x, y):
-    """x**y; the C library's ``pow``."""
-    return math.pow(x, y)
-
-
-for _name in _LAZY:  # the names resolve through __getattr__ until first use
-    del globals()[_name]
-del _name
+    """Compile (or load from numba's cache) every loop now."""
+    for name, f in ELEMENTWISE.items():
+        f(*([1.0] * (2 if name in ("arctan2", "power") else 1)))
 
 
 def wrap_angle(a):
     """``a`` (any shape, rad) wrapped to (-pi, pi]: ``atan2(sin a, cos a)``, the value of
     ``np.angle(np.exp(1j * a))``."""
-    return _build("arctan2")(_build("sin")(a), _build("cos")(a))
+    return arctan2(sin(a), cos(a))
 
 
 def dot(a, b):

@@ -20,7 +20,7 @@ def compile_all() -> float:
     from swarm_mj.config import load_experiment
     from swarm_mj.sim import Trial
 
-    fpmath.build_all()  # its ufuncs are built on first use: build (and cache) all eight
+    fpmath.build_all()  # its compiled loops load on first call: compile (and cache) all
 
     trials = [model_trial(300, overrides=("world.fidelity=planar",))[0],
               model_trial(20, overrides=("world.fidelity=wheeled",))[0],
