@@ -35,12 +35,12 @@ def test_elementwise_functions_keep_ufunc_shapes_and_types():
 
 
 def test_a_plain_run_leaves_unused_packages_unimported(tmp_path):
-    """``swarm-mj run --quiet`` of the Fig. 5 creature imports no rerun, pandas, imageio's
-    video plugins or matplotlib's pyplot (final.png is drawn by the Agg canvas alone)."""
+    """``swarm-mj run --quiet`` of the Fig. 5 creature imports no rerun, pandas, imageio
+    (Pillow writes final.png) or matplotlib's pyplot (the Agg canvas draws it)."""
     code = ("import sys; from swarm_mj.cli import main; "
             f"rc = main(['run', 'experiments/fig5_creature.toml', '--quiet', '--out', "
             f"{str(tmp_path)!r}, '--set', 'stop.max_time=2.0']); "
-            "print(sorted(m for m in ('rerun', 'pandas', 'matplotlib.pyplot', 'imageio_ffmpeg', "
+            "print(sorted(m for m in ('rerun', 'pandas', 'matplotlib.pyplot', 'imageio', "
             "'av', 'mujoco.viewer') if m in sys.modules)); sys.exit(rc)")
     res = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                          text=True, timeout=300)

@@ -67,12 +67,12 @@ class FinalPictureObserver:
     def close(self, summary: dict) -> None:
         if self._scene is None:
             return
-        import imageio.v2 as imageio
+        from PIL import Image  # matplotlib's own dependency; the bytes imageio wrote
 
         img = render_final_picture(self._scene, self._last, self.size, self.framing,
                                    self.overlay)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        imageio.imwrite(self.path, img)
+        Image.fromarray(img).save(self.path)
 
 
 def render_final_picture(scene: SceneInfo, frame: Frame | None, size: tuple[int, int],
