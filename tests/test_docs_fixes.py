@@ -107,3 +107,29 @@ def test_one_point_report_wording(tmp_path, monkeypatch):
     assert "t_complete_s (s)" not in labels
     assert any("t_complete_s" in text and "simulated s" in text for text in labels) or \
         not (out / "t_complete.png").exists()
+
+
+def test_a_travel_run_says_how_its_travel_ended():
+    base = {"experiment": "e", "seed": 0, "fidelity": "planar", "n_robots": 9,
+            "phenotype": "match", "completed": True, "t_complete_s": 5.0,
+            "t_equilibrium_s": 14.0, "sim_time_s": 16.4, "wall_time_s": 32.4, "links": []}
+    assert summary_lines(base)[0].endswith("match, stopped by the stop rule")
+    assert summary_lines({**base, "locomotion_success": True})[0].endswith(
+        "match, the travel ended, a success")
+    assert summary_lines({**base, "locomotion_success": False})[0].endswith(
+        "match, the travel ended, not a success")
+    assert summary_lines({**base, "completed": False, "locomotion_success": False})[0] \
+        .endswith("match, time limit")
+
+
+def test_one_trial_run_is_singular(tmp_path):
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "swarm_mj.cli", "sweep",
+                          "experiments/fig5h_chain9.toml", "--seeds", "0", "--set",
+                          "stop.max_time=2", "--workers", "1", "--out", str(tmp_path / "s"),
+                          "--quiet", "--no-report"], capture_output=True, text=True,
+                         cwd=Path(__file__).parents[1])
+    assert out.returncode == 0, out.stderr
+    assert "  1 trial run, 0 reused, in " in out.stdout

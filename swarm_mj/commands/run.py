@@ -46,9 +46,13 @@ def summary_lines(m: dict) -> list[str]:
     def t(value):
         return "-" if value is None else f"{value:.1f} s"
 
+    ending = "stopped by the stop rule" if m["completed"] else "time limit"
+    if m["completed"] and "locomotion_success" in m:  # a goal's travel ended the run
+        ending = "the travel ended, " + ("a success" if m["locomotion_success"]
+                                         else "not a success")
     return [
         f"{m['experiment']} seed {m['seed']} ({m['fidelity']}, {m['n_robots']} robots): "
-        f"{m['phenotype']}, {'stopped by the stop rule' if m['completed'] else 'time limit'}",
+        f"{m['phenotype']}, {ending}",
         f"  complete at {t(m['t_complete_s'])}, at rest at {t(m['t_equilibrium_s'])}, "
         f"simulated {m['sim_time_s']:.1f} s in {m['wall_time_s']:.1f} s wall "
         f"({real_time_factor(m['sim_time_s'], m['wall_time_s'])} x real time)",

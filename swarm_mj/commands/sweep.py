@@ -63,6 +63,7 @@ def summary_lines(sweep, result) -> list[str]:
 
 def main(args: argparse.Namespace) -> int:
     from swarm_mj.campaign import load_sweep, make_executor, parse_seeds, run_campaign
+    from swarm_mj.campaign.report import count
 
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None
     if args.workers is not None and args.workers < 1:
@@ -95,8 +96,8 @@ def main(args: argparse.Namespace) -> int:
         signal.signal(signal.SIGTERM, previous)
         executor.close()
     print("\n".join(summary_lines(sweep, result)))
-    print(f"  {result.ran} trials run, {result.reused} reused, in {result.wall_s:.1f} s; "
-          f"results in {out}/")
+    print(f"  {count(result.ran, 'trial')} run, {result.reused} reused, in "
+          f"{result.wall_s:.1f} s; results in {out}/")
     if args.require is not None and any(s.successes < args.require for s in result.summaries):
         return 1
     return 0
