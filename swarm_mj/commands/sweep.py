@@ -16,10 +16,30 @@ from pathlib import Path
 from swarm_mj.errors import UserError
 
 
-def _terminate_as_interrupt(signum, frame) -> None:
-    """SIGTERM (``kill`` of the sweep) stops it as Ctrl-C does: the trials in flight are
-    dropped, the tables and the report are written from every stored result, exit 130."""
+def terminate_as_interrupt(signum, frame) -> None:
+    """SIGTERM (``kill`` of a sweep or a study) stops it as Ctrl-C does: the trials in
+    flight are dropped, the tables and the report are written from every stored result,
+    exit 130."""
     raise KeyboardInterrupt
+
+
+def check_executor_args(workers: int | None, scheduler: str | None) -> None:
+    """``--workers`` and ``--scheduler``: a count >= 1, and not both."""
+    if workers is not None and workers < 1:
+        raise UserError("--workers", "", str(workers), "an integer >= 1")
+    if workers is not None and scheduler:
+        raise UserError("--workers", "", f"{workers} with --scheduler",
+                        "one of --workers and --scheduler (a cluster has its own workers)")
+
+
+def output_folder(out: Path) -> Path:
+    """``out``, made if missing; a folder that cannot be made is a one-line error."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise UserError("--out", "", f"{str(out)!r} ({err.strerror})", "a writable folder") \
+            from None
+    return out
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -66,29 +86,20 @@ def main(args: argparse.Namespace) -> int:
     from swarm_mj.campaign.report import count
 
     seeds = parse_seeds(args.seeds) if args.seeds is not None else None
-    if args.workers is not None and args.workers < 1:
-        raise UserError("--workers", "", str(args.workers), "an integer >= 1")
-    if args.workers is not None and args.scheduler:
-        raise UserError("--workers", "", f"{args.workers} with --scheduler",
-                        "one of --workers and --scheduler (a cluster has its own workers)")
+    check_executor_args(args.workers, args.scheduler)
     overrides = list(args.overrides)
     if args.fidelity:
         overrides.append(f"world.fidelity={args.fidelity}")
     sweep = load_sweep(args.file, overrides, seeds)  # every point validated before any run
-    out = args.out or Path("runs") / sweep.name / (
-        "sweep_" + sweep.configs[0].world.fidelity if not sweep.dimensions else "sweep")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise UserError("--out", "", f"{str(out)!r} ({err.strerror})", "a writable folder") \
-            from None
+    out = output_folder(args.out or Path("runs") / sweep.name / (
+        "sweep_" + sweep.configs[0].world.fidelity if not sweep.dimensions else "sweep"))
     executor = make_executor(args.workers, args.scheduler)
     if not args.quiet:
         n = len(sweep.points) * len(sweep.seeds)
         points = f"{len(sweep.points)} grid point" + ("s" if len(sweep.points) > 1 else "")
         print(f"{sweep.name}: {points} x {len(sweep.seeds)} seeds = "
               f"{n} trials on {executor.describe()}, results in {out}/", flush=True)
-    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    previous = signal.signal(signal.SIGTERM, terminate_as_interrupt)
     try:
         result = run_campaign(sweep, out, executor, resume=not args.no_resume,
                               quiet=args.quiet, report=not args.no_report)

@@ -15,12 +15,6 @@ import signal
 import time
 from pathlib import Path
 
-from swarm_mj.errors import UserError
-
-
-def _terminate_as_interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("tune", help="search experiment keys for a goal; held-out validation",
@@ -41,22 +35,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 def main(args: argparse.Namespace) -> int:
     from swarm_mj.campaign import make_executor
     from swarm_mj.campaign.store import write_json_atomic
+    from swarm_mj.commands.sweep import check_executor_args, output_folder, terminate_as_interrupt
     from swarm_mj.tune.spec import load_study
 
-    if args.workers is not None and args.workers < 1:
-        raise UserError("--workers", "", str(args.workers), "an integer >= 1")
-    if args.workers is not None and args.scheduler:
-        raise UserError("--workers", "", f"{args.workers} with --scheduler",
-                        "one of --workers and --scheduler (a cluster has its own workers)")
+    check_executor_args(args.workers, args.scheduler)
     study = load_study(args.file, quick=args.quick)  # validated whole before any trial
-    out = args.out or Path("runs") / "tune" / study.name
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise UserError("--out", "", f"{str(out)!r} ({err.strerror})", "a writable folder") \
-            from None
+    out = output_folder(args.out or Path("runs") / "tune" / study.name)
     executor = make_executor(args.workers, args.scheduler)
-    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    previous = signal.signal(signal.SIGTERM, terminate_as_interrupt)
     try:
         if not args.quiet:
             kind = "sensitivity" if args.sensitivity else f"{study.candidates} candidates"
@@ -89,5 +75,8 @@ def main(args: argparse.Namespace) -> int:
     from swarm_mj.tune.report import _answer
 
     print(_answer(manifest, val))
-    print(f"  {got['ran'] + val['ran']} trials run, {got['reused']} reused; report in {path}")
+    from swarm_mj.campaign.report import count
+
+    print(f"  {count(got['ran'] + val['ran'], 'trial')} run, {got['reused']} reused; "
+          f"report in {path}")
     return 0

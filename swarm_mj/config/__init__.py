@@ -168,8 +168,9 @@ def check_needs(source: str, raw: dict[str, dict[str, Any]]) -> None:
             value = raw[section][name]
             if not spec.needs or value == spec.default:
                 continue
-            others = [(need, raw[need.other.split(".")[0]][need.other.split(".")[1]])
-                      for need in spec.needs]
+            others = [(need, raw[section_of][key_of])
+                      for need in spec.needs
+                      for section_of, key_of in [need.other.split(".")]]
             if all(need.holds(v) for need, v in others):
                 continue
             found = " and ".join(f"{need.other} = {show(v)}" for need, v in others)
